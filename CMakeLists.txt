@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.25)
+project(vem VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default; no -ffast-math anywhere: the default build gives the same results run after run.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# A separately named native build for benchmarks only: cmake -DVEM_NATIVE=ON.
+option(VEM_NATIVE "Compile with -march=native (benchmarks only; results may differ in the last bits)" OFF)
+option(VEM_BUILD_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(VEM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(GSL REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Build identity: the commit, compiler and flags, written into every run's provenance.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE VEM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE VEM_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VEM_GIT_COMMIT)
+  set(VEM_GIT_COMMIT "unknown")
+endif()
+if(VEM_GIT_DIRTY)
+  set(VEM_GIT_COMMIT "${VEM_GIT_COMMIT}-dirty")
+endif()
+
+add_subdirectory(engine)
+
+if(VEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,77 @@
+#pragma once
+// Periodic orthorhombic box [0, l_x) x [0, l_y) x [0, l_z) (cubic in the paper, Eq. 6).
+//
+// Minimum image is valid only while every interacting pair is closer than half an edge:
+// r_i + r_j + skin < min(l)/2. `check_minimum_image` is called whenever radii change.
+#include <algorithm>
+#include <sstream>
+
+#include "errors.hpp"
+#include "vec3.hpp"
+
+namespace vem::dem {
+
+class PeriodicBox {
+ public:
+  PeriodicBox() = default;
+  explicit PeriodicBox(Vec3 edges) : l_(edges), half_{edges.x / 2, edges.y / 2, edges.z / 2} {
+    if (!(edges.x > 0 && edges.y > 0 && edges.z > 0))
+      throw EngineError("PeriodicBox: every edge must be > 0");
+  }
+  static PeriodicBox cube(double edge) { return PeriodicBox({edge, edge, edge}); }
+
+  const Vec3& edges() const { return l_; }
+  double volume() const { return l_.x * l_.y * l_.z; }
+  double min_edge() const { return std::min({l_.x, l_.y, l_.z}); }
+
+  // Shortest image of a separation whose components lie in (-1.5 l, 1.5 l), which holds for
+  // differences of wrapped positions. Written with branches (not round()) so that
+  // min_image(-d) == -min_image(d) exactly: Newton's third law then holds to the last bit.
+  Vec3 min_image(Vec3 d) const {
+    d.x = fold(d.x, l_.x, half_.x);
+    d.y = fold(d.y, l_.y, half_.y);
+    d.z = fold(d.z, l_.z, half_.z);
+    return d;
+  }
+
+  // Maps a position that moved by less than one edge since it was last wrapped back into the box.
+  Vec3 wrap(Vec3 p) const {
+    p.x = wrap1(p.x, l_.x);
+    p.y = wrap1(p.y, l_.y);
+    p.z = wrap1(p.z, l_.z);
+    return p;
+  }
+
+  // Throws MinimumImageViolation when 2 r_max + skin >= min(l)/2.
+  void check_minimum_image(double r_max, double skin) const {
+    const double reach = 2.0 * r_max + skin;
+    if (reach >= min_edge() / 2) {
+      std::ostringstream msg;
+      msg.precision(6);
+      msg << "minimum image violated: 2 r_max + skin = " << reach << " m (r_max " << r_max
+          << " m, skin " << skin << " m) must stay below half the smallest box edge, "
+          << min_edge() / 2 << " m; use more particles (a larger box), smaller particles or a "
+          << "smaller skin";
+      throw MinimumImageViolation(msg.str());
+    }
+  }
+
+ private:
+  static double fold(double d, double l, double h) {
+    if (d > h) return d - l;
+    if (d < -h) return d + l;
+    return d;
+  }
+  static double wrap1(double x, double l) {
+    if (x >= l) x -= l;
+    else if (x < 0) x += l;
+    // x + l can round up to exactly l for tiny negative x.
+    if (x >= l) x = 0.0;
+    return x;
+  }
+
+  Vec3 l_{1, 1, 1};
+  Vec3 half_{0.5, 0.5, 0.5};
+};
+
+}  // namespace vem::dem

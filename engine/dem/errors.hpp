@@ -1,0 +1,24 @@
+#pragma once
+// Exceptions the engine raises. Each is thrown before the state is changed, so the caller can
+// still save what was computed (the protocol layer writes a checkpoint and then reports).
+#include <stdexcept>
+#include <string>
+
+namespace vem::dem {
+
+// A scene or call the engine cannot honour (bad sizes, unknown species, ...).
+struct EngineError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// r_i + r_j + skin >= l/2 for some pair: minimum image would miss or double-count contacts.
+struct MinimumImageViolation : EngineError {
+  using EngineError::EngineError;
+};
+
+// A position, velocity or energy became NaN/Inf, or the kinetic energy passed its bound.
+struct NumericalBlowUp : EngineError {
+  using EngineError::EngineError;
+};
+
+}  // namespace vem::dem

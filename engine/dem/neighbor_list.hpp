@@ -1,0 +1,73 @@
+#pragma once
+// Verlet neighbour list built from one cell grid per species.
+//
+// A full list: pair (i, j) appears in row i and in row j. Each particle then sums its own force
+// with no atomics and in a fixed order, so forces do not depend on the thread count.
+//
+// Pair (i, j) is listed when |x_i - x_j| < r_i + r_j + skin at build time. The list stays valid
+// while max_i (|x_i - x_i,0| + (r_i - r_i,0)) < skin / 2: growth counts like displacement.
+//
+// Radius ratios from 1:200 (voids start at 0.005 r_S) to 3:1 are handled without cells of the
+// largest size: species b is binned on its own grid, whose cell edge is
+//   max(2 r_max,b + skin, (V / N_b)^(1/3))
+// (about one particle per cell at least), and particle i of species a scans the cells of grid b
+// within ceil((r_max,a + r_max,b + skin) / cell edge) in each direction: a wider stencil where
+// large particles meet small cells.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "box.hpp"
+#include "particles.hpp"
+
+namespace vem::dem {
+
+class NeighborList {
+ public:
+  explicit NeighborList(double skin = 0.0) : skin_(skin) {}
+
+  double skin() const { return skin_; }
+  void set_skin(double skin) { skin_ = skin; }
+
+  void build(const ParticleState& state, const PeriodicBox& box);
+
+  // True when some particle moved plus grew by skin/2 or more since the last build (or never built).
+  bool needs_rebuild(const ParticleState& state, const PeriodicBox& box) const;
+
+  std::size_t particle_count() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  std::span<const std::uint32_t> neighbors(std::size_t i) const {
+    return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+  }
+  const std::vector<std::uint32_t>& offsets() const { return offsets_; }
+  const std::vector<std::uint32_t>& indices() const { return indices_; }
+  std::size_t entries() const { return indices_.size(); }
+  std::size_t builds() const { return builds_; }
+
+ private:
+  struct Grid {
+    int n[3] = {1, 1, 1};      // cells per dimension
+    double cell[3] = {1, 1, 1};  // cell edge per dimension, m
+    double r_max = 0.0;
+    std::vector<std::uint32_t> start;    // size cells + 1
+    std::vector<std::uint32_t> members;  // particle indices, cell by cell, ascending within a cell
+    std::size_t count = 0;
+    int cell_of(const Vec3& p) const;
+  };
+
+  void bin(const ParticleState& state, const PeriodicBox& box);
+  void scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
+                std::vector<std::uint32_t>& out) const;
+
+  double skin_;
+  std::vector<Grid> grids_;
+  std::vector<std::vector<std::uint32_t>> thread_rows_;
+  std::vector<std::uint32_t> counts_;
+  std::vector<std::uint32_t> offsets_;
+  std::vector<std::uint32_t> indices_;
+  std::vector<Vec3> reference_position_;
+  std::vector<double> reference_radius_;
+  std::size_t builds_ = 0;
+};
+
+}  // namespace vem::dem

@@ -1,0 +1,164 @@
+#include "observables.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "contact_laws.hpp"
+#include "errors.hpp"
+
+namespace vem::dem {
+
+ContactSummary summarize_contacts(const System& system) {
+  const ParticleState& s = system.state();
+  const PeriodicBox& box = system.box();
+  const PairTable& pairs = system.pairs();
+  const std::size_t n = s.size();
+  const std::size_t ns = pairs.species_count();
+  NeighborList list(0.0);
+  list.build(s, box);
+
+  ContactSummary out;
+  out.contacts_per_pair.assign(ns * ns, 0);
+  std::vector<Vec3> net(n);
+  std::vector<std::uint32_t> degree(n, 0);
+  std::vector<double> stiffness_load(n, 0.0);  // sum_j k_ij (1/m_i + 1/sqrt(m_i m_j)), 1/s^2
+  double sum_force = 0.0, virial = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::uint32_t j : list.neighbors(i)) {
+      const Vec3 d = box.min_image(s.position[i] - s.position[j]);
+      const double r = norm(d);
+      const double overlap = s.radius[i] + s.radius[j] - r;
+      if (!(overlap > 0.0) || r == 0.0) continue;
+      const std::size_t a = s.species[i], b = s.species[j];
+      const double k = pairs.k_n(a, b);
+      const double fn = LinearNormal::force(k, overlap);
+      net[i] += d * (fn / r);
+      ++degree[i];
+      stiffness_load[i] += k * (s.inv_mass[i] + std::sqrt(s.inv_mass[i] * s.inv_mass[j]));
+      if (j < i) continue;  // the pair quantities once
+      ++out.contacts;
+      ++out.contacts_per_pair[std::min(a, b) * ns + std::max(a, b)];
+      out.strain_energy += LinearNormal::energy(k, overlap);
+      out.max_overlap = std::max(out.max_overlap, overlap);
+      sum_force += fn;
+      virial += fn * r;
+    }
+  }
+  double sum_net = 0.0;
+  const double dt2 = system.dt() * system.dt();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (degree[i] > 0) {
+      ++out.particles_with_contacts;
+      sum_net += norm(net[i]);
+    }
+    if (dt2 * stiffness_load[i] > 4.0) ++out.stiffness_flags;
+  }
+  if (out.contacts > 0 && sum_force > 0.0)
+    out.unbalanced_force_ratio = (sum_net / static_cast<double>(out.particles_with_contacts)) /
+                                 (sum_force / static_cast<double>(out.contacts));
+  out.virial_pressure = virial / (3.0 * box.volume());
+
+  // Rattler removal: peel particles with fewer than 4 contacts until none is left to peel.
+  std::vector<char> removed(n, 0);
+  std::vector<std::uint32_t> queue;
+  for (std::size_t i = 0; i < n; ++i)
+    if (degree[i] < 4) {
+      removed[i] = 1;
+      queue.push_back(static_cast<std::uint32_t>(i));
+    }
+  while (!queue.empty()) {
+    const std::uint32_t i = queue.back();
+    queue.pop_back();
+    for (std::uint32_t j : list.neighbors(i)) {
+      if (removed[j]) continue;
+      const Vec3 d = box.min_image(s.position[i] - s.position[j]);
+      if (dot(d, d) >= (s.radius[i] + s.radius[j]) * (s.radius[i] + s.radius[j])) continue;
+      if (--degree[j] < 4) {
+        removed[j] = 1;
+        queue.push_back(j);
+      }
+    }
+  }
+  std::size_t backbone_contacts = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!removed[i]) {
+      ++out.non_rattlers;
+      backbone_contacts += degree[i];
+    }
+  out.mechanical_coordination =
+      out.non_rattlers ? static_cast<double>(backbone_contacts) / static_cast<double>(out.non_rattlers) : 0.0;
+  return out;
+}
+
+std::vector<std::size_t> neighbor_counts(const std::vector<Vec3>& position,
+                                         const std::vector<std::uint8_t>& species,
+                                         const PeriodicBox& box, std::uint8_t a, double distance) {
+  if (position.size() != species.size()) throw EngineError("neighbor_counts: array sizes differ");
+  if (!(distance > 0.0) || distance >= box.min_edge() / 2)
+    throw EngineError("neighbor_counts: distance must be in (0, l/2)");
+  // Cells of edge >= distance; the 27-cell stencil (whole rows when a dimension is short).
+  const Vec3 l = box.edges();
+  const double edges[3] = {l.x, l.y, l.z};
+  int nc[3];
+  for (int d = 0; d < 3; ++d) nc[d] = std::max(1, static_cast<int>(edges[d] / distance));
+  auto cell1 = [&](double x, int d) {
+    int c = static_cast<int>(x / (edges[d] / nc[d]));
+    return c < 0 ? 0 : (c >= nc[d] ? nc[d] - 1 : c);
+  };
+  const std::size_t cells = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
+  std::vector<std::uint32_t> start(cells + 1, 0), members;
+  std::vector<std::uint32_t> cell_of(position.size(), 0);
+  for (std::size_t i = 0; i < position.size(); ++i) {
+    if (species[i] != a) continue;
+    const Vec3 p = box.wrap(position[i]);
+    cell_of[i] = static_cast<std::uint32_t>((cell1(p.z, 2) * nc[1] + cell1(p.y, 1)) * nc[0] + cell1(p.x, 0));
+    ++start[cell_of[i] + 1];
+  }
+  for (std::size_t c = 1; c <= cells; ++c) start[c] += start[c - 1];
+  members.resize(start[cells]);
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t i = 0; i < position.size(); ++i)
+    if (species[i] == a) members[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+
+  std::vector<std::size_t> count(position.size(), 0);
+  const double d2 = distance * distance;
+  for (std::size_t i = 0; i < position.size(); ++i) {
+    if (species[i] != a) continue;
+    const Vec3 p = box.wrap(position[i]);
+    const int home[3] = {cell1(p.x, 0), cell1(p.y, 1), cell1(p.z, 2)};
+    int lo[3], span[3];
+    for (int d = 0; d < 3; ++d) {
+      if (nc[d] < 3) { lo[d] = 0; span[d] = nc[d]; }
+      else { lo[d] = home[d] - 1; span[d] = 3; }
+    }
+    for (int dz = 0; dz < span[2]; ++dz)
+      for (int dy = 0; dy < span[1]; ++dy)
+        for (int dx = 0; dx < span[0]; ++dx) {
+          const int cx = (lo[0] + dx + nc[0]) % nc[0];
+          const int cy = (lo[1] + dy + nc[1]) % nc[1];
+          const int cz = (lo[2] + dz + nc[2]) % nc[2];
+          const std::size_t c = (static_cast<std::size_t>(cz) * nc[1] + cy) * nc[0] + cx;
+          for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) {
+            const std::uint32_t j = members[k];
+            if (j == i) continue;
+            const Vec3 d = box.min_image(p - box.wrap(position[j]));
+            if (dot(d, d) < d2) ++count[i];
+          }
+        }
+  }
+  return count;
+}
+
+double coordination_number(const std::vector<Vec3>& position, const std::vector<std::uint8_t>& species,
+                           const PeriodicBox& box, std::uint8_t a, double distance) {
+  const auto count = neighbor_counts(position, species, box, a, distance);
+  std::size_t members = 0, total = 0;
+  for (std::size_t i = 0; i < species.size(); ++i)
+    if (species[i] == a) {
+      ++members;
+      total += count[i];
+    }
+  return members ? static_cast<double>(total) / static_cast<double>(members) : 0.0;
+}
+
+}  // namespace vem::dem

@@ -1,0 +1,46 @@
+#pragma once
+// Loops over particles, threaded with OpenMP, and reductions whose result does not depend on the
+// thread count: the range is cut into fixed blocks (independent of the number of threads), each
+// block is reduced in index order, and the block results are combined serially in block order.
+// A run is therefore bit-identical on 1 or 2 threads, which the resume test relies on.
+#include <cstddef>
+#include <vector>
+
+namespace vem::dem {
+
+inline constexpr std::size_t kReductionBlock = 1024;
+
+// body(i) for i in [0, n), in parallel.
+template <class Body>
+void parallel_for(std::size_t n, Body&& body) {
+  const long long count = static_cast<long long>(n);
+#pragma omp parallel for schedule(static)
+  for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
+}
+
+// Reduces block(begin, end) -> T over fixed blocks; T needs `T += T`. `partial` is scratch kept
+// by the caller so that a per-step reduction allocates nothing once warm.
+template <class T, class Block>
+T blocked_reduce(std::size_t n, T zero, std::vector<T>& partial, Block&& block) {
+  const std::size_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
+  if (blocks <= 1) return n == 0 ? zero : block(std::size_t{0}, n);
+  partial.assign(blocks, zero);
+  const long long count = static_cast<long long>(blocks);
+#pragma omp parallel for schedule(static)
+  for (long long b = 0; b < count; ++b) {
+    const std::size_t begin = static_cast<std::size_t>(b) * kReductionBlock;
+    const std::size_t end = begin + kReductionBlock < n ? begin + kReductionBlock : n;
+    partial[static_cast<std::size_t>(b)] = block(begin, end);
+  }
+  T total = zero;
+  for (const T& p : partial) total += p;
+  return total;
+}
+
+template <class T, class Block>
+T blocked_reduce(std::size_t n, T zero, Block&& block) {
+  std::vector<T> partial;
+  return blocked_reduce(n, zero, partial, block);
+}
+
+}  // namespace vem::dem

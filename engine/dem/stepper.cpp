@@ -1,0 +1,136 @@
+#include "stepper.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "errors.hpp"
+#include "force_kernel.hpp"
+#include "integrator.hpp"
+
+namespace vem::dem {
+
+std::string to_string(DampingKind kind) {
+  switch (kind) {
+    case DampingKind::none: return "none";
+    case DampingKind::local: return "local";
+    case DampingKind::viscous: return "viscous";
+  }
+  return "?";
+}
+
+namespace {
+
+// Shear springs of a frictional scene, one per neighbour-list entry, carried over rebuilds.
+class SpringStore {
+ public:
+  std::vector<Vec3> springs;
+
+  std::vector<SpringRecord> records(const NeighborList& list) const {
+    std::vector<SpringRecord> out;
+    for (std::size_t i = 0; i < list.particle_count(); ++i)
+      for (std::uint32_t k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k)
+        if (dot(springs[k], springs[k]) > 0.0)
+          out.push_back({static_cast<std::uint32_t>(i), list.indices()[k], springs[k]});
+    return out;
+  }
+
+  // Sets the springs of `list` from records sorted by (i, j); pairs not found start at zero.
+  void assign(const NeighborList& list, const std::vector<SpringRecord>& recs) {
+    springs.assign(list.entries(), Vec3{});
+    std::size_t r = 0;
+    for (std::size_t i = 0; i < list.particle_count(); ++i) {
+      while (r < recs.size() && recs[r].i < i) ++r;
+      std::size_t row_end = r;
+      while (row_end < recs.size() && recs[row_end].i == i) ++row_end;
+      for (std::uint32_t k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k)
+        for (std::size_t q = r; q < row_end; ++q)
+          if (recs[q].j == list.indices()[k]) springs[k] = recs[q].force;
+      r = row_end;
+    }
+  }
+};
+
+template <class Shear, class Damping>
+class StepperImpl final : public Stepper {
+ public:
+  explicit StepperImpl(Damping damping) : damping_(damping) {}
+
+  double advance(StepContext& ctx, std::uint64_t steps, double max_kinetic_energy) override {
+    double ke = 0.0;
+    for (std::uint64_t n = 0; n < steps; ++n) {
+      if (stale_ || ctx.neighbors.needs_rebuild(ctx.state, ctx.box)) rebuild(ctx);
+      if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
+      else compute_forces(ctx, Shear{});
+      ke = integrate(ctx, damping_, scratch_);
+      if (!(ke <= max_kinetic_energy)) {  // also catches NaN
+        std::ostringstream msg;
+        msg << "numerical blow-up: kinetic energy " << ke << " J "
+            << (std::isfinite(ke) ? "exceeds the bound " : "is not finite (bound ")
+            << max_kinetic_energy << (std::isfinite(ke) ? " J" : " J)")
+            << "; lower the time-step safety factor or check the stiffnesses";
+        throw NumericalBlowUp(msg.str());
+      }
+    }
+    return ke;
+  }
+
+  std::string name() const override {
+    return std::string(Shear::kHasState ? "frictional" : "frictionless") + "+" + Damping::kName;
+  }
+  std::size_t tangential_state_size() const override { return store_.springs.size(); }
+
+  std::vector<SpringRecord> export_springs(const NeighborList& list) const override {
+    if constexpr (Shear::kHasState) return store_.records(list);
+    return {};
+  }
+  void import_springs(const NeighborList& list, const std::vector<SpringRecord>& recs) override {
+    if constexpr (Shear::kHasState) {
+      pending_ = recs;
+      have_pending_ = true;
+      (void)list;
+    }
+  }
+
+ private:
+  void rebuild(StepContext& ctx) {
+    if constexpr (Shear::kHasState) {
+      std::vector<SpringRecord> carried =
+          have_pending_ ? std::move(pending_) : store_.records(ctx.neighbors);
+      have_pending_ = false;
+      ctx.neighbors.build(ctx.state, ctx.box);
+      store_.assign(ctx.neighbors, carried);
+    } else {
+      ctx.neighbors.build(ctx.state, ctx.box);
+    }
+    stale_ = false;
+  }
+
+  Damping damping_;
+  SpringStore store_;
+  std::vector<SpringRecord> pending_;
+  bool have_pending_ = false;
+  std::vector<double> scratch_;
+};
+
+template <class Shear>
+std::unique_ptr<Stepper> with_damping(const DampingSpec& d) {
+  switch (d.kind) {
+    case DampingKind::none: return std::make_unique<StepperImpl<Shear, NoDamping>>(NoDamping{});
+    case DampingKind::local:
+      return std::make_unique<StepperImpl<Shear, LocalDamping>>(LocalDamping{d.coefficient});
+    case DampingKind::viscous:
+      return std::make_unique<StepperImpl<Shear, ViscousDamping>>(
+          ViscousDamping{2.0 * d.coefficient / d.t0});
+  }
+  throw EngineError("unknown damping kind");
+}
+
+}  // namespace
+
+std::unique_ptr<Stepper> make_stepper(bool frictional, const DampingSpec& damping) {
+  if (damping.kind == DampingKind::viscous && !(damping.t0 > 0.0))
+    throw EngineError("viscous damping needs t0 > 0");
+  return frictional ? with_damping<IncrementalShear>(damping) : with_damping<NoShear>(damping);
+}
+
+}  // namespace vem::dem

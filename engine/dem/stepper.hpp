@@ -1,0 +1,52 @@
+#pragma once
+// The step pipeline, in one place:
+//   1. rebuild the neighbour list when stale (moved + grown >= skin/2), carrying shear springs over;
+//   2. contact forces F(n) at x(n) (force_kernel.hpp);
+//   3. leapfrog update to v(n+1/2), x(n+1) (integrator.hpp), kinetic energy at n;
+//   4. blow-up check: kinetic energy finite and below its bound.
+//
+// The Stepper interface is the type-erasure boundary: a scene picks one registered combination of
+// shear policy x damping policy once, and inside the loop everything is static dispatch.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "step_context.hpp"
+
+namespace vem::dem {
+
+enum class DampingKind { none, local, viscous };
+std::string to_string(DampingKind kind);
+
+struct DampingSpec {
+  DampingKind kind = DampingKind::local;
+  double coefficient = 0.7;  // local: d; viscous: zeta (dimensionless)
+  double t0 = 1.0;           // s, time unit of the viscous rate 2 zeta / t0
+};
+
+// One shear spring carried across a checkpoint: the force on i from its contact with j.
+struct SpringRecord {
+  std::uint32_t i, j;
+  Vec3 force;
+};
+
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  // Runs `steps` steps; returns the kinetic energy of the last one (J).
+  virtual double advance(StepContext& ctx, std::uint64_t steps, double max_kinetic_energy) = 0;
+  virtual std::string name() const = 0;
+  virtual std::size_t tangential_state_size() const = 0;  // springs allocated (0 when frictionless)
+  virtual std::vector<SpringRecord> export_springs(const NeighborList&) const { return {}; }
+  virtual void import_springs(const NeighborList&, const std::vector<SpringRecord>&) {}
+  // Forces the next step to rebuild the neighbour list (radii or particles changed).
+  void invalidate_neighbors() { stale_ = true; }
+
+ protected:
+  bool stale_ = true;
+};
+
+std::unique_ptr<Stepper> make_stepper(bool frictional, const DampingSpec& damping);
+
+}  // namespace vem::dem

@@ -1,0 +1,75 @@
+#include "system.hpp"
+
+#include <algorithm>
+#include <sstream>
+
+#include "errors.hpp"
+
+namespace vem::dem {
+
+System::System(EngineConfig config, ParticleState initial)
+    : config_(std::move(config)), pairs_(config_.species), state_(std::move(initial)),
+      neighbors_(config_.skin) {
+  const std::size_t n = state_.position.size();
+  if (state_.radius.size() != n || state_.species.size() != n)
+    throw EngineError("System: position, radius and species arrays differ in length");
+  if (config_.species.size() > 255) throw EngineError("System: at most 255 species");
+  for (auto s : state_.species)
+    if (s >= config_.species.size()) throw EngineError("System: particle species id out of range");
+  if (!(config_.skin >= 0.0)) throw EngineError("System: skin must be >= 0");
+  const bool rotation = pairs_.frictional();
+  std::vector<Vec3> velocity = std::move(state_.velocity);
+  std::vector<Vec3> omega = std::move(state_.angular_velocity);
+  state_.resize(n, rotation);
+  if (velocity.size() == n) state_.velocity = std::move(velocity);
+  if (rotation && omega.size() == n) state_.angular_velocity = std::move(omega);
+  for (auto& p : state_.position) p = config_.box.wrap(p);
+  stepper_ = make_stepper(rotation, config_.damping);
+  refresh_derived();
+}
+
+double System::max_radius() const {
+  double r = 0.0;
+  for (double x : state_.radius) r = std::max(r, x);
+  return r;
+}
+
+void System::refresh_derived() {
+  config_.box.check_minimum_image(max_radius(), config_.skin);
+  assign_masses(state_, config_.species, config_.inertia);
+  dt_ = critical_time_step(state_, pairs_, config_.time_step);
+  stepper_->invalidate_neighbors();
+}
+
+void System::set_species_radius(std::uint8_t species, double radius) {
+  if (species >= config_.species.size()) throw EngineError("set_species_radius: unknown species");
+  if (!(radius > 0.0)) throw EngineError("set_species_radius: radius must be > 0");
+  double r_max = radius;
+  for (std::size_t i = 0; i < state_.size(); ++i)
+    if (state_.species[i] != species) r_max = std::max(r_max, state_.radius[i]);
+  config_.box.check_minimum_image(r_max, config_.skin);  // throws before anything changes
+  for (std::size_t i = 0; i < state_.size(); ++i)
+    if (state_.species[i] == species) state_.radius[i] = radius;
+  refresh_derived();
+}
+
+void System::state_changed() {
+  for (auto& p : state_.position) p = config_.box.wrap(p);
+  refresh_derived();
+}
+
+void System::advance(std::uint64_t steps) {
+  if (steps == 0) return;
+  StepContext ctx{state_, config_.box, pairs_, neighbors_, dt_};
+  kinetic_energy_ = stepper_->advance(ctx, steps, config_.max_kinetic_energy);
+  steps_ += steps;
+  time_ += static_cast<double>(steps) * dt_;
+}
+
+void System::restore_clock(double time, std::uint64_t steps, double kinetic_energy) {
+  time_ = time;
+  steps_ = steps;
+  kinetic_energy_ = kinetic_energy;
+}
+
+}  // namespace vem::dem
