@@ -25,18 +25,6 @@ find_package(CLI11 REQUIRED)
 find_package(GSL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
-# Build identity: the commit, compiler and flags, written into every run's provenance.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE VEM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-execute_process(COMMAND git status --porcelain --untracked-files=no WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE VEM_GIT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT VEM_GIT_COMMIT)
-  set(VEM_GIT_COMMIT "unknown")
-endif()
-if(VEM_GIT_DIRTY)
-  set(VEM_GIT_COMMIT "${VEM_GIT_COMMIT}-dirty")
-endif()
-
 add_subdirectory(engine)
 
 if(VEM_BUILD_TESTS)

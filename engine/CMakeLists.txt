@@ -8,3 +8,40 @@ add_library(vem_dem STATIC
 )
 target_include_directories(vem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vem_dem PUBLIC OpenMP::OpenMP_CXX)
+
+# engine/vem: the Void Expansion Method protocol and the scene format (the only JSON layer).
+add_library(vem_protocol STATIC
+  vem/binary_io.cpp
+  vem/cycle_record.cpp
+  vem/inflection_estimate.cpp
+  vem/json_reader.cpp
+  vem/machine_info.cpp
+  vem/placement.cpp
+  vem/protocol.cpp
+  vem/relaxation.cpp
+  vem/scene.cpp
+  vem/scene_json.cpp
+  vem/snapshot_io.cpp
+)
+target_include_directories(vem_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/vem)
+target_link_libraries(vem_protocol PUBLIC vem_dem nlohmann_json::nlohmann_json)
+
+# engine/cli: the `vem` binary.
+set(VEM_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
+add_custom_target(vem_build_info
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${VEM_BUILD_INFO}
+          -DVERSION=${PROJECT_VERSION}
+          "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+          "-DFLAGS=${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_RELEASE}$<$<BOOL:${VEM_NATIVE}>: -march=native>"
+          -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${VEM_BUILD_INFO}
+  COMMENT "Build identity")
+add_executable(vem
+  cli/main.cpp
+  cli/command_run.cpp
+  ${VEM_BUILD_INFO}
+)
+add_dependencies(vem vem_build_info)
+target_include_directories(vem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(vem PRIVATE vem_protocol CLI11::CLI11)
+set_target_properties(vem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -8,6 +8,18 @@
 
 namespace vem::dem {
 
+namespace {
+// Volume of the lens shared by spheres of radii a, b at centre distance d < a + b (m^3).
+double lens_volume(double a, double b, double d) {
+  if (d <= std::abs(a - b)) {  // one sphere inside the other
+    const double r = std::min(a, b);
+    return 4.0 / 3.0 * 3.14159265358979323846 * r * r * r;
+  }
+  const double h = a + b - d;
+  return 3.14159265358979323846 * h * h * (d * d + 2 * d * (a + b) - 3 * (a - b) * (a - b)) / (12 * d);
+}
+}  // namespace
+
 ContactSummary summarize_contacts(const System& system) {
   const ParticleState& s = system.state();
   const PeriodicBox& box = system.box();
@@ -40,6 +52,7 @@ ContactSummary summarize_contacts(const System& system) {
       ++out.contacts_per_pair[std::min(a, b) * ns + std::max(a, b)];
       out.strain_energy += LinearNormal::energy(k, overlap);
       out.max_overlap = std::max(out.max_overlap, overlap);
+      out.overlap_volume += lens_volume(s.radius[i], s.radius[j], r);
       sum_force += fn;
       virial += fn * r;
     }

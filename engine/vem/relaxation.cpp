@@ -1,0 +1,52 @@
+#include "relaxation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vem::protocol {
+
+namespace {
+std::uint64_t steps_for(double length_t0, double t0, double dt) {
+  return static_cast<std::uint64_t>(std::ceil(length_t0 * t0 / dt - 1e-9));
+}
+}  // namespace
+
+RelaxationOutcome relax(vem::dem::System& system, const RelaxationSpec& spec, double t0, double r_s) {
+  RelaxationOutcome out;
+  const double dt = system.dt();
+  const std::uint64_t min_steps = steps_for(spec.min_length, t0, dt);
+  if (spec.mode == RelaxationSpec::Mode::fixed) {
+    out.steps = steps_for(spec.length, t0, dt);
+    system.advance(out.steps);
+    out.stop = "fixed";
+  } else {
+    const std::uint64_t chunk = std::max<std::uint64_t>(1, steps_for(spec.check_every, t0, dt));
+    const std::uint64_t cap = std::max<std::uint64_t>(1, steps_for(spec.cap, t0, dt));
+    for (;;) {
+      if (out.steps >= min_steps) {
+        out.summary = vem::dem::summarize_contacts(system);
+        if (out.summary.max_overlap <= spec.tol_delta * r_s) {
+          out.stop = "unstressed";
+          break;
+        }
+        if (out.summary.contacts > 0 && out.summary.unbalanced_force_ratio < spec.tol_F) {
+          out.stop = "balanced";
+          break;
+        }
+      }
+      if (out.steps >= cap) {
+        out.cap_hit = true;
+        out.stop = "cap";
+        break;
+      }
+      const std::uint64_t n = std::min(chunk, cap - out.steps);
+      system.advance(n);
+      out.steps += n;
+    }
+  }
+  if (out.stop == "fixed" || out.steps < min_steps) out.summary = vem::dem::summarize_contacts(system);
+  out.t0_spent = static_cast<double>(out.steps) * dt / t0;
+  return out;
+}
+
+}  // namespace vem::protocol
