@@ -26,6 +26,7 @@ find_package(GSL REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(engine)
+add_subdirectory(validation)
 
 if(VEM_BUILD_TESTS)
   enable_testing()

@@ -26,7 +26,8 @@ add_library(vem_protocol STATIC
 target_include_directories(vem_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/vem)
 target_link_libraries(vem_protocol PUBLIC vem_dem nlohmann_json::nlohmann_json)
 
-# engine/cli: the `vem` binary.
+# engine/cli: the engine-level subcommands of `vem` (run); the binary itself is assembled in
+# validation/cli, the top of the dependency graph.
 set(VEM_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp)
 add_custom_target(vem_build_info
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${VEM_BUILD_INFO}
@@ -36,12 +37,10 @@ add_custom_target(vem_build_info
           -P ${CMAKE_SOURCE_DIR}/cmake/build_info.cmake
   BYPRODUCTS ${VEM_BUILD_INFO}
   COMMENT "Build identity")
-add_executable(vem
-  cli/main.cpp
+add_library(vem_cli_engine STATIC
   cli/command_run.cpp
   ${VEM_BUILD_INFO}
 )
-add_dependencies(vem vem_build_info)
-target_include_directories(vem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(vem PRIVATE vem_protocol CLI11::CLI11)
-set_target_properties(vem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+add_dependencies(vem_cli_engine vem_build_info)
+target_include_directories(vem_cli_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(vem_cli_engine PUBLIC vem_protocol CLI11::CLI11)

@@ -1,5 +1,7 @@
 #include "neighbor_list.hpp"
 
+#include "parallel.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -127,7 +129,7 @@ void NeighborList::scan_row(std::size_t i, const ParticleState& state, const Per
 void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   const std::size_t n = state.size();
   bin(state, box);
-  const int threads = thread_count();
+  const int threads = n >= static_cast<std::size_t>(kParallelMin) ? thread_count() : 1;
   thread_rows_.resize(static_cast<std::size_t>(threads));
   counts_.resize(n);
 #pragma omp parallel num_threads(threads)
@@ -168,7 +170,7 @@ bool NeighborList::needs_rebuild(const ParticleState& state, const PeriodicBox& 
   const double limit = skin_ / 2;
   double worst = 0.0;
   const long long count = static_cast<long long>(n);
-#pragma omp parallel for schedule(static) reduction(max : worst)
+#pragma omp parallel for schedule(static) reduction(max : worst) if (count >= kParallelMin)
   for (long long k = 0; k < count; ++k) {
     const auto i = static_cast<std::size_t>(k);
     const double moved = norm(box.min_image(state.position[i] - reference_position_[i]));

@@ -84,8 +84,10 @@ ContactSummary summarize_contacts(const System& system) {
     queue.pop_back();
     for (std::uint32_t j : list.neighbors(i)) {
       if (removed[j]) continue;
-      const Vec3 d = box.min_image(s.position[i] - s.position[j]);
-      if (dot(d, d) >= (s.radius[i] + s.radius[j]) * (s.radius[i] + s.radius[j])) continue;
+      // The same contact test as the degree count above (overlap > 0, r > 0), so that only
+      // counted contacts are taken away (a coincident pair, r = 0, is no contact).
+      const double r = norm(box.min_image(s.position[i] - s.position[j]));
+      if (!(s.radius[i] + s.radius[j] - r > 0.0) || r == 0.0) continue;
       if (--degree[j] < 4) {
         removed[j] = 1;
         queue.push_back(j);

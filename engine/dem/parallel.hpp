@@ -10,11 +10,15 @@ namespace vem::dem {
 
 inline constexpr std::size_t kReductionBlock = 1024;
 
+// Below this many particles a loop runs on one thread: forking costs more than it saves, and
+// spinning threads on a loaded machine turn microseconds into milliseconds.
+inline constexpr long long kParallelMin = 4096;
+
 // body(i) for i in [0, n), in parallel.
 template <class Body>
 void parallel_for(std::size_t n, Body&& body) {
   const long long count = static_cast<long long>(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (count >= kParallelMin)
   for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
 }
 
@@ -26,7 +30,7 @@ T blocked_reduce(std::size_t n, T zero, std::vector<T>& partial, Block&& block) 
   if (blocks <= 1) return n == 0 ? zero : block(std::size_t{0}, n);
   partial.assign(blocks, zero);
   const long long count = static_cast<long long>(blocks);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= static_cast<std::size_t>(kParallelMin))
   for (long long b = 0; b < count; ++b) {
     const std::size_t begin = static_cast<std::size_t>(b) * kReductionBlock;
     const std::size_t end = begin + kReductionBlock < n ? begin + kReductionBlock : n;

@@ -1,0 +1,7 @@
+# validation/: analysis of curves, fits against the paper, the LIGGGHTS cross-check, and the
+# `vem` binary (the top of the dependency graph: it sees the engine and the validation layer).
+add_executable(vem
+  cli/main.cpp
+)
+target_link_libraries(vem PRIVATE vem_cli_engine)
+set_target_properties(vem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
