@@ -3,3 +3,5 @@ include(GoogleTest)
 
 add_subdirectory(engine)
 add_subdirectory(vem)
+add_subdirectory(analysis)
+add_subdirectory(liggghts)

@@ -1,5 +1,8 @@
 # validation/: analysis of curves, fits against the paper, the LIGGGHTS cross-check, and the
 # `vem` binary (the top of the dependency graph: it sees the engine and the validation layer).
+add_subdirectory(analysis)
+add_subdirectory(liggghts)
+
 add_executable(vem
   cli/main.cpp
 )

@@ -1,0 +1,1 @@
+# validation/analysis: curve analysis (inflection, fits, bootstrap). Filled in by its issue.

@@ -1,0 +1,1 @@
+# validation/liggghts: the LIGGGHTS cross-check. Filled in by its issue.
