@@ -4,6 +4,7 @@
 // Minimum image is valid only while every interacting pair is closer than half an edge:
 // r_i + r_j + skin < min(l)/2. `check_minimum_image` is called whenever radii change.
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "errors.hpp"
@@ -39,6 +40,14 @@ class PeriodicBox {
     p.x = wrap1(p.x, l_.x);
     p.y = wrap1(p.y, l_.y);
     p.z = wrap1(p.z, l_.z);
+    return p;
+  }
+
+  // Maps any finite position into the box (unwrapped coordinates from other codes, edited states).
+  Vec3 wrap_any(Vec3 p) const {
+    p.x = wrap1(p.x - l_.x * std::floor(p.x / l_.x), l_.x);
+    p.y = wrap1(p.y - l_.y * std::floor(p.y / l_.y), l_.y);
+    p.z = wrap1(p.z - l_.z * std::floor(p.z / l_.z), l_.z);
     return p;
   }
 

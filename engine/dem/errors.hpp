@@ -1,6 +1,7 @@
 #pragma once
-// Exceptions the engine raises. Each is thrown before the state is changed, so the caller can
-// still save what was computed (the protocol layer writes a checkpoint and then reports).
+// Exceptions the engine raises. EngineError and MinimumImageViolation are thrown before the state
+// is changed, so the caller can still save it; NumericalBlowUp is thrown after the step that blew
+// up (the state is then garbage; the protocol falls back on its last checkpoint).
 #include <stdexcept>
 #include <string>
 

@@ -62,8 +62,9 @@ inline void compute_forces(StepContext& ctx, IncrementalShear, std::vector<Vec3>
       const Vec3 n = d * (1.0 / r);
       const double fn = LinearNormal::force(ctx.pairs.k_n(si, sj), overlap);
       const double ai = ri - overlap / 2, aj = s.radius[j] - overlap / 2;
-      const Vec3 v_rel = (s.velocity[i] - s.velocity[j]) + cross(s.angular_velocity[i], n * (-ai)) -
-                         cross(s.angular_velocity[j], n * aj);
+      // Rotation terms grouped so that row j computes exactly -v_rel (addition commutes).
+      const Vec3 spin = cross(s.angular_velocity[i], n * (-ai)) - cross(s.angular_velocity[j], n * aj);
+      const Vec3 v_rel = (s.velocity[i] - s.velocity[j]) + spin;
       const Vec3 v_t = v_rel - n * dot(v_rel, n);
       const Vec3 fs = IncrementalShear::update(springs[k], n, v_t, dt, ctx.pairs.k_s(si, sj),
                                                ctx.pairs.mu(si, sj), fn);

@@ -125,7 +125,7 @@ std::vector<std::size_t> neighbor_counts(const std::vector<Vec3>& position,
   std::vector<std::uint32_t> cell_of(position.size(), 0);
   for (std::size_t i = 0; i < position.size(); ++i) {
     if (species[i] != a) continue;
-    const Vec3 p = box.wrap(position[i]);
+    const Vec3 p = box.wrap_any(position[i]);
     cell_of[i] = static_cast<std::uint32_t>((cell1(p.z, 2) * nc[1] + cell1(p.y, 1)) * nc[0] + cell1(p.x, 0));
     ++start[cell_of[i] + 1];
   }
@@ -139,7 +139,7 @@ std::vector<std::size_t> neighbor_counts(const std::vector<Vec3>& position,
   const double d2 = distance * distance;
   for (std::size_t i = 0; i < position.size(); ++i) {
     if (species[i] != a) continue;
-    const Vec3 p = box.wrap(position[i]);
+    const Vec3 p = box.wrap_any(position[i]);
     const int home[3] = {cell1(p.x, 0), cell1(p.y, 1), cell1(p.z, 2)};
     int lo[3], span[3];
     for (int d = 0; d < 3; ++d) {
@@ -156,7 +156,7 @@ std::vector<std::size_t> neighbor_counts(const std::vector<Vec3>& position,
           for (std::uint32_t k = start[c]; k < start[c + 1]; ++k) {
             const std::uint32_t j = members[k];
             if (j == i) continue;
-            const Vec3 d = box.min_image(p - box.wrap(position[j]));
+            const Vec3 d = box.min_image(p - box.wrap_any(position[j]));
             if (dot(d, d) < d2) ++count[i];
           }
         }

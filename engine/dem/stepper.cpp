@@ -55,14 +55,17 @@ class StepperImpl final : public Stepper {
  public:
   explicit StepperImpl(Damping damping) : damping_(damping) {}
 
-  double advance(StepContext& ctx, std::uint64_t steps, double max_kinetic_energy) override {
+  double advance(StepContext& ctx, std::uint64_t steps, double max_kinetic_energy,
+                 std::uint64_t& done) override {
     double ke = 0.0;
-    for (std::uint64_t n = 0; n < steps; ++n) {
+    done = 0;
+    for (std::uint64_t n = 0; n < steps; ++n, ++done) {
       if (stale_ || ctx.neighbors.needs_rebuild(ctx.state, ctx.box)) rebuild(ctx);
       if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
       else compute_forces(ctx, Shear{});
       ke = integrate(ctx, damping_, scratch_);
       if (!(ke <= max_kinetic_energy)) {  // also catches NaN
+        ++done;
         std::ostringstream msg;
         msg << "numerical blow-up: kinetic energy " << ke << " J "
             << (std::isfinite(ke) ? "exceeds the bound " : "is not finite (bound ")

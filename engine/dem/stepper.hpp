@@ -34,8 +34,10 @@ struct SpringRecord {
 class Stepper {
  public:
   virtual ~Stepper() = default;
-  // Runs `steps` steps; returns the kinetic energy of the last one (J).
-  virtual double advance(StepContext& ctx, std::uint64_t steps, double max_kinetic_energy) = 0;
+  // Runs `steps` steps; returns the kinetic energy of the last one (J). `done` counts the steps
+  // completed, also when a blow-up is thrown (the step that blew up counts: its state is in place).
+  virtual double advance(StepContext& ctx, std::uint64_t steps, double max_kinetic_energy,
+                         std::uint64_t& done) = 0;
   virtual std::string name() const = 0;
   virtual std::size_t tangential_state_size() const = 0;  // springs allocated (0 when frictionless)
   virtual std::vector<SpringRecord> export_springs(const NeighborList&) const { return {}; }

@@ -23,7 +23,7 @@ System::System(EngineConfig config, ParticleState initial)
   state_.resize(n, rotation);
   if (velocity.size() == n) state_.velocity = std::move(velocity);
   if (rotation && omega.size() == n) state_.angular_velocity = std::move(omega);
-  for (auto& p : state_.position) p = config_.box.wrap(p);
+  for (auto& p : state_.position) p = config_.box.wrap_any(p);
   stepper_ = make_stepper(rotation, config_.damping);
   refresh_derived();
 }
@@ -54,14 +54,22 @@ void System::set_species_radius(std::uint8_t species, double radius) {
 }
 
 void System::state_changed() {
-  for (auto& p : state_.position) p = config_.box.wrap(p);
+  for (auto& p : state_.position) p = config_.box.wrap_any(p);
   refresh_derived();
 }
 
 void System::advance(std::uint64_t steps) {
   if (steps == 0) return;
   StepContext ctx{state_, config_.box, pairs_, neighbors_, dt_};
-  kinetic_energy_ = stepper_->advance(ctx, steps, config_.max_kinetic_energy);
+  std::uint64_t done = 0;
+  try {
+    kinetic_energy_ = stepper_->advance(ctx, steps, config_.max_kinetic_energy, done);
+  } catch (...) {
+    // The clock stays with the state: the steps taken, including the one that blew up, count.
+    steps_ += done;
+    time_ += static_cast<double>(done) * dt_;
+    throw;
+  }
   steps_ += steps;
   time_ += static_cast<double>(steps) * dt_;
 }

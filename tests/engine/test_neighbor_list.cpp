@@ -1,0 +1,176 @@
+// The Verlet-list force path against a brute-force all-pairs minimum-image computation, at every
+// step of 1000-step trajectories with radius growth every 50 steps, for radius ratios 1:200 and
+// 3:1. The engine's force array after advance(1) holds F(n) at x(n), so each step stores x(n) and
+// r(n) before the step and recomputes the forces there independently.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "dem/system.hpp"
+#include "helpers.hpp"
+
+namespace vem::dem {
+namespace {
+
+using test::make_config;
+
+struct Growth {
+  std::uint8_t species;
+  double factor;  // radius multiplied by this every `every` steps
+};
+
+struct TrajectoryStats {
+  std::vector<std::size_t> contacts_per_pair;  // summed over all steps
+  std::size_t builds = 0;
+  std::size_t growths = 0;
+};
+
+bool listed(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
+  const auto row = list.neighbors(i);
+  return std::find(row.begin(), row.end(), j) != row.end();
+}
+
+TrajectoryStats run_against_brute_force(System& sys, std::size_t steps, std::size_t every,
+                                        const std::vector<Growth>& growth) {
+  TrajectoryStats stats;
+  const std::size_t ns = sys.pairs().species_count();
+  stats.contacts_per_pair.assign(ns * ns, 0);
+  std::size_t force_failures = 0, list_failures = 0;
+  for (std::size_t step = 0; step < steps; ++step) {
+    if (step > 0 && step % every == 0) {
+      for (const Growth& g : growth) {
+        double r = 0;
+        for (std::size_t i = 0; i < sys.state().size(); ++i)
+          if (sys.state().species[i] == g.species) r = sys.state().radius[i];
+        sys.set_species_radius(g.species, r * g.factor);
+      }
+      ++stats.growths;
+    }
+    const std::vector<Vec3> x = sys.state().position;
+    const std::vector<double> r = sys.state().radius;
+    const std::vector<std::uint8_t> sp = sys.state().species;
+    sys.advance(1);
+    const test::PairForces bf = test::brute_force(x, r, sp, sys.box(), sys.pairs());
+    const auto& f = sys.state().force;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      // Same per-pair arithmetic, different summation order: round-off of the sum only.
+      const double tol = 1e-12 * bf.scale[i];
+      if (!(norm(f[i] - bf.force[i]) <= tol) && force_failures++ < 5)
+        ADD_FAILURE() << "step " << step << " particle " << i << " species " << int(sp[i])
+                      << ": engine (" << f[i].x << "," << f[i].y << "," << f[i].z << ") brute ("
+                      << bf.force[i].x << "," << bf.force[i].y << "," << bf.force[i].z << ")";
+    }
+    // Every pair in contact at x(n) is in the list used for step n, in both rows.
+    const NeighborList& list = sys.neighbors();
+    for (const auto& [i, j] : bf.contact_pairs)
+      if (!(listed(list, i, j) && listed(list, j, i)) && list_failures++ < 5)
+        ADD_FAILURE() << "step " << step << ": contact " << i << "-" << j << " missing from the list";
+    for (std::size_t k = 0; k < bf.contacts_per_pair.size(); ++k)
+      stats.contacts_per_pair[k] += bf.contacts_per_pair[k];
+  }
+  EXPECT_EQ(force_failures, 0u);
+  EXPECT_EQ(list_failures, 0u);
+  // The list is a full, symmetric list without self entries or duplicates.
+  const NeighborList& list = sys.neighbors();
+  for (std::uint32_t i = 0; i < list.particle_count(); ++i) {
+    auto row = std::vector<std::uint32_t>(list.neighbors(i).begin(), list.neighbors(i).end());
+    std::sort(row.begin(), row.end());
+    EXPECT_EQ(std::adjacent_find(row.begin(), row.end()), row.end()) << "duplicate in row " << i;
+    for (std::uint32_t j : row) {
+      EXPECT_NE(j, i);
+      EXPECT_TRUE(listed(list, j, i)) << i << "-" << j;
+    }
+  }
+  stats.builds = sys.neighbors().builds();
+  return stats;
+}
+
+TEST(NeighborList, MatchesBruteForceAtRatio1to200WithGrowth) {
+  // Species 0: R = 1; species 1: r = 0.005 R (the paper's initial voids), grown by 15% every 50
+  // steps (to 0.07 R). Masses floored at r = 0.3 R so that both species move within 1000 steps.
+  const std::vector<Species> sp = {{"S", 1000.0, 1e4, 0.0, 0.0}, {"V", 1000.0, 2e4, 0.0, 0.0}};
+  auto cfg = make_config(sp, PeriodicBox::cube(8.0), 0.1, DampingKind::none, 0.0, 0.5,
+                         InertiaKind::floor);
+  cfg.inertia.floor_radius = 0.3;
+  Random rng(12345);
+  ParticleState st = test::random_scene(rng, cfg.box, {{0, 1.0, 50}, {1, 0.005, 150}}, 0.9, 0.2);
+  // Clumps of four voids inside a ball of radius 0.004: void-void contacts from the start.
+  for (int c = 0; c < 10; ++c) {
+    const Vec3 centre{rng.uniform(0, 8), rng.uniform(0, 8), rng.uniform(0, 8)};
+    for (int q = 0; q < 4; ++q) {
+      st.position.push_back(centre + Vec3{rng.uniform(-0.004, 0.004), rng.uniform(-0.004, 0.004),
+                                          rng.uniform(-0.004, 0.004)});
+      st.radius.push_back(0.005);
+      st.species.push_back(1);
+      st.velocity.push_back({rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2)});
+    }
+  }
+  System sys(cfg, st);
+  const TrajectoryStats s = run_against_brute_force(sys, 1000, 50, {{1, 1.15}});
+  EXPECT_EQ(s.growths, 19u);
+  EXPECT_GT(s.builds, s.growths + 20) << "motion never invalidated the list";
+  EXPECT_LT(s.builds, 900u) << "every step rebuilt: stale lists never exercised";
+  EXPECT_GT(s.contacts_per_pair[0 * 2 + 0], 0u);
+  EXPECT_GT(s.contacts_per_pair[0 * 2 + 1], 0u);
+  EXPECT_GT(s.contacts_per_pair[1 * 2 + 1], 0u);
+}
+
+TEST(NeighborList, MatchesBruteForceAtRatio3to1WithGrowth) {
+  // Species 0: R = 1; species 1: 3 R; both grown by 0.4% every 50 steps (ratio kept).
+  // Minimum image: 2 * 3 * 1.004^19 + 0.2 = 6.68 < 7 = l/2.
+  const std::vector<Species> sp = {{"S", 1000.0, 1e4, 0.0, 0.0}, {"B", 500.0, 3e4, 0.0, 0.0}};
+  const auto cfg = make_config(sp, PeriodicBox::cube(14.0), 0.2, DampingKind::none, 0.0, 0.5);
+  Random rng(777);
+  const ParticleState st =
+      test::random_scene(rng, cfg.box, {{1, 3.0, 6}, {0, 1.0, 120}}, 0.85, 0.2);
+  System sys(cfg, st);
+  const TrajectoryStats s = run_against_brute_force(sys, 1000, 50, {{0, 1.004}, {1, 1.004}});
+  EXPECT_EQ(s.growths, 19u);
+  EXPECT_GT(s.builds, s.growths + 20) << "motion never invalidated the list";
+  EXPECT_LT(s.builds, 900u) << "every step rebuilt: stale lists never exercised";
+  EXPECT_GT(s.contacts_per_pair[0 * 2 + 0], 0u);
+  EXPECT_GT(s.contacts_per_pair[0 * 2 + 1], 0u);
+  EXPECT_GT(s.contacts_per_pair[1 * 2 + 1], 0u);
+}
+
+TEST(NeighborList, ListsEveryPairWithinCutoffAtBuild) {
+  // Directly on NeighborList: after build, (i, j) is listed iff |d| < r_i + r_j + skin, and
+  // needs_rebuild trips exactly when displacement plus growth reaches skin / 2.
+  const PeriodicBox box = PeriodicBox::cube(10.0);
+  Random rng(99);
+  ParticleState st = test::random_scene(rng, box, {{0, 0.4, 200}, {1, 0.05, 300}, {2, 1.2, 4}}, 0.0, 0.0);
+  for (std::size_t i = 0; i < st.size(); ++i) st.force.push_back({});
+  const double skin = 0.15;
+  NeighborList list(skin);
+  EXPECT_TRUE(list.needs_rebuild(st, box));
+  list.build(st, box);
+  EXPECT_FALSE(list.needs_rebuild(st, box));
+  std::size_t listed_pairs = 0;
+  for (std::uint32_t i = 0; i < st.size(); ++i)
+    for (std::uint32_t j = 0; j < st.size(); ++j) {
+      if (i == j) continue;
+      const Vec3 d = test::nearest_image(st.position[i] - st.position[j], box.edges());
+      const double cut = st.radius[i] + st.radius[j] + skin;
+      const bool inside = dot(d, d) < cut * cut;
+      EXPECT_EQ(listed(list, i, j), inside) << i << "-" << j;
+      listed_pairs += inside;
+    }
+  EXPECT_EQ(list.entries(), listed_pairs);
+  EXPECT_GT(listed_pairs, 200u);
+  // Displacement just under skin/2 keeps the list; displacement + growth reaching it does not.
+  ParticleState moved = st;
+  moved.position[3] = box.wrap(moved.position[3] + Vec3{0.0, 0.0749, 0.0});
+  EXPECT_FALSE(list.needs_rebuild(moved, box));
+  moved.radius[3] += 0.0002;
+  EXPECT_TRUE(list.needs_rebuild(moved, box));
+  // Across the boundary the displacement is measured by minimum image.
+  ParticleState across = st;
+  across.position[0] = {9.99, 5, 5};
+  list.build(across, box);
+  across.position[0] = {0.05, 5, 5};  // moved 0.06 through the face
+  EXPECT_FALSE(list.needs_rebuild(across, box));
+}
+
+}  // namespace
+}  // namespace vem::dem
