@@ -113,6 +113,10 @@ TEST(Guard, KineticEnergyBoundStopsABlowUp) {
     ADD_FAILURE() << "no NumericalBlowUp";
   } catch (const NumericalBlowUp& e) {
     EXPECT_NE(std::string(e.what()).find("exceeds the bound"), std::string::npos) << e.what();
+    // The clock stays with the state: the steps taken, the one that blew up included, count.
+    EXPECT_GT(sys.step_count(), 0u);
+    EXPECT_LT(sys.step_count(), 100000u);
+    EXPECT_DOUBLE_EQ(sys.time(), static_cast<double>(sys.step_count()) * sys.dt());
   }
   // A bound above the total energy is never passed.
   cfg.max_kinetic_energy = 0.51 * k * overlap * overlap;
