@@ -2,9 +2,12 @@
 # `vem` binary (the top of the dependency graph: it sees the engine and the validation layer).
 add_subdirectory(analysis)
 add_subdirectory(liggghts)
+add_subdirectory(studies)
 
 add_executable(vem
   cli/main.cpp
+  cli/command_study.cpp
 )
-target_link_libraries(vem PRIVATE vem_cli_engine)
+target_include_directories(vem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+target_link_libraries(vem PRIVATE vem_cli_engine vem_studies)
 set_target_properties(vem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -30,6 +30,9 @@ class JsonReader {
                      const std::vector<std::string>& options);
   std::vector<double> numbers(const std::string& key, double lo, double hi);
   bool has(const std::string& key) const;
+  // The raw value of a key (nullptr when absent), marked as known; for values of free shape
+  // (scene overrides) that another reader checks.
+  const nlohmann::json* raw(const std::string& key) { return lookup(key); }
   // A nested object (an empty one when absent), read with the same strictness.
   JsonReader object(const std::string& key);
 

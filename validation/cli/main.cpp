@@ -4,6 +4,7 @@
 
 #include "build_info.hpp"
 #include "commands.hpp"
+#include "validation_commands.hpp"
 
 int main(int argc, char** argv) {
   std::string command_line;
@@ -12,7 +13,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("vem ") + vem::build_version() + " (" +
                                         vem::build_commit() + ", " + vem::build_compiler() + ")");
-  const std::vector<vem::cli::Command> commands = {vem::cli::register_run(app, command_line)};
+  const std::vector<vem::cli::Command> commands = {
+      vem::cli::register_run(app, command_line),
+      vem::cli::register_study(app, command_line),
+  };
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,9 @@
+#pragma once
+// The validation-level subcommands of `vem` (they see the studies, the analysis and LIGGGHTS).
+#include "commands.hpp"
+
+namespace vem::cli {
+
+Command register_study(CLI::App& app, const std::string& command_line);
+
+}  // namespace vem::cli

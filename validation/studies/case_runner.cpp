@@ -1,0 +1,170 @@
+#include "case_runner.hpp"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace vem::studies {
+
+namespace fs = std::filesystem;
+
+std::string case_dir(const Case& c, const RunnerOptions& o) {
+  return (fs::path(o.cache_dir) / (c.scene_hash + "-" + o.engine_id)).string();
+}
+
+std::vector<vem::protocol::CycleRecord> read_curve_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::vector<vem::protocol::CycleRecord> out;
+  for (const auto& j : nlohmann::json::parse(in)) out.push_back(vem::protocol::record_from_json(j));
+  return out;
+}
+
+namespace {
+
+bool finished(const std::string& dir) {
+  std::ifstream in(dir + "/run.json");
+  if (!in) return false;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    return j.value("status", "") == "finished" && fs::exists(dir + "/curve.json");
+  } catch (...) {
+    return false;
+  }
+}
+
+double run_wall(const std::string& dir) {
+  std::ifstream in(dir + "/run.json");
+  try {
+    return nlohmann::json::parse(in).value("wall_time_s", 0.0);
+  } catch (...) {
+    return 0.0;
+  }
+}
+
+// Rough cost of a case for scheduling the largest first: particles x cycles.
+double cost(const Case& c) {
+  const auto& s = c.scene;
+  return static_cast<double>(s.structural.count + s.voids.count) *
+         ((s.expansion.q_max - s.voids.start_q) / s.increment());
+}
+
+pid_t start(const Case& c, const std::string& dir, const RunnerOptions& o) {
+  fs::create_directories(dir);
+  const bool resume = fs::exists(dir + "/checkpoint.bin");
+  if (!resume) {
+    std::ofstream(dir + "/scene.in.json") << c.scene_json.dump(2) << "\n";
+  }
+  const std::string threads = std::to_string(o.threads_per_case);
+  const std::string log = dir + "/vem.log";
+  const std::string scene = dir + "/scene.in.json";
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+    if (fd >= 0) {
+      dup2(fd, 1);
+      dup2(fd, 2);
+    }
+    if (resume)
+      execl(o.vem_binary.c_str(), o.vem_binary.c_str(), "run", "--resume", dir.c_str(), "-j", threads.c_str(),
+            (char*)nullptr);
+    else
+      execl(o.vem_binary.c_str(), o.vem_binary.c_str(), "run", scene.c_str(), "-o", dir.c_str(), "--force", "-j",
+            threads.c_str(), (char*)nullptr);
+    _exit(127);
+  }
+  return pid;
+}
+
+std::string duration(double s) {
+  char b[32];
+  if (s < 120) std::snprintf(b, sizeof b, "%.0fs", s);
+  else if (s < 7200) std::snprintf(b, sizeof b, "%.0fm", s / 60);
+  else std::snprintf(b, sizeof b, "%.1fh", s / 3600);
+  return b;
+}
+
+std::string progress(std::size_t done, std::size_t total) {
+  char b[48];
+  std::snprintf(b, sizeof b, "[%zu/%zu] ", done, total);
+  return b;
+}
+
+}  // namespace
+
+std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOptions& o) {
+  auto log = [&](const std::string& m) {
+    if (o.log) o.log(m);
+  };
+  // One run per distinct scene: figures sharing a case share its folder.
+  std::vector<std::size_t> todo;
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < cases.size(); ++k)
+    if (seen.insert(case_dir(cases[k], o)).second && !finished(case_dir(cases[k], o))) todo.push_back(k);
+  const std::size_t distinct = seen.size();
+  std::sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) { return cost(cases[a]) > cost(cases[b]); });
+  log(std::to_string(distinct) + " distinct cases, " + std::to_string(distinct - todo.size()) + " cached, " +
+      std::to_string(todo.size()) + " to run on " + std::to_string(o.jobs) + " job(s)");
+
+  const auto t_start = std::chrono::steady_clock::now();
+  std::map<pid_t, std::size_t> running;
+  std::vector<std::string> failures;
+  std::size_t next = 0, done = 0;
+  double cost_done = 0, cost_total = 0;
+  for (std::size_t k : todo) cost_total += cost(cases[k]);
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && static_cast<int>(running.size()) < o.jobs) {
+      const std::size_t k = todo[next++];
+      running[start(cases[k], case_dir(cases[k], o), o)] = k;
+    }
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) break;
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const std::size_t k = it->second;
+    running.erase(it);
+    ++done;
+    cost_done += cost(cases[k]);
+    const std::string dir = case_dir(cases[k], o);
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    const double eta = cost_done > 0 ? elapsed * (cost_total - cost_done) / cost_done : 0.0;
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && finished(dir)) {
+      log(progress(done, todo.size()) + cases[k].figure + " " + cases[k].label + ": done in " +
+          duration(run_wall(dir)) + ", ETA " + duration(eta));
+    } else {
+      failures.push_back(cases[k].figure + " " + cases[k].label + " (" + dir + "/vem.log)");
+      log(progress(done, todo.size()) + cases[k].figure + " " + cases[k].label + ": FAILED, see " + dir +
+          "/vem.log");
+    }
+  }
+  if (!failures.empty()) {
+    std::string m = std::to_string(failures.size()) + " case(s) failed:";
+    for (const auto& f : failures) m += "\n  " + f;
+    throw std::runtime_error(m);
+  }
+  std::vector<CaseResult> out;
+  for (const auto& c : cases) {
+    CaseResult r;
+    r.c = c;
+    r.dir = case_dir(c, o);
+    r.cached = std::find_if(todo.begin(), todo.end(), [&](std::size_t k) { return case_dir(cases[k], o) == r.dir; }) == todo.end();
+    r.wall_time = run_wall(r.dir);
+    r.curve = read_curve_json(r.dir + "/curve.json");
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+}  // namespace vem::studies

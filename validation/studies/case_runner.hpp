@@ -1,0 +1,38 @@
+#pragma once
+// Runs a list of cases across the cores, each as its own `vem run` process (one thread each by
+// default), caching every finished case in a folder named by the hash of its resolved scene AND
+// the engine's build identity: a rerun recomputes only what changed, an engine change
+// invalidates, and a case interrupted half-way resumes from its checkpoint.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "cycle_record.hpp"
+#include "study.hpp"
+
+namespace vem::studies {
+
+struct RunnerOptions {
+  std::string cache_dir = "runs/cases";
+  int jobs = 2;              // cases at once
+  int threads_per_case = 1;
+  std::string vem_binary;    // the `vem` executable to start
+  std::string engine_id;     // build identity (vem::build_engine_id())
+  std::function<void(const std::string&)> log;
+};
+
+struct CaseResult {
+  Case c;
+  std::string dir;
+  bool cached = false;
+  double wall_time = 0.0;  // s, of the run itself (cumulative over resumes)
+  std::vector<vem::protocol::CycleRecord> curve;
+};
+
+// Throws std::runtime_error naming the failed cases (their folders keep log and checkpoint).
+std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOptions& options);
+
+std::string case_dir(const Case& c, const RunnerOptions& options);
+std::vector<vem::protocol::CycleRecord> read_curve_json(const std::string& path);
+
+}  // namespace vem::studies
