@@ -68,6 +68,7 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
     if (g.count == 0) continue;
     for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
     g.members.resize(g.count);
+    g.packed.resize(g.count);
   }
   std::vector<std::vector<std::uint32_t>> fill(grids_.size());
   for (std::size_t b = 0; b < grids_.size(); ++b)
@@ -75,8 +76,9 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
   for (std::size_t i = 0; i < state.size(); ++i) {
     const std::size_t b = state.species[i];
     Grid& g = grids_[b];
-    g.members[fill[b][static_cast<std::size_t>(g.cell_of(state.position[i]))]++] =
-        static_cast<std::uint32_t>(i);
+    const std::uint32_t slot = fill[b][static_cast<std::size_t>(g.cell_of(state.position[i]))]++;
+    g.members[slot] = static_cast<std::uint32_t>(i);
+    g.packed[slot] = {state.position[i], state.radius[i]};
   }
 }
 
@@ -103,22 +105,22 @@ void NeighborList::scan_row(std::size_t i, const ParticleState& state, const Per
         count[d] = 2 * w + 1;
       }
     }
+    // lo >= -w and lo + count <= n + w when the stencil is narrower than the grid: one
+    // conditional shift wraps an index (no modulo in the loop).
+    auto wrap = [](int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); };
     for (int dz = 0; dz < count[2]; ++dz) {
-      int cz = lo[2] + dz;
-      cz = (cz % g.n[2] + g.n[2]) % g.n[2];
+      const int cz = wrap(lo[2] + dz, g.n[2]);
       for (int dy = 0; dy < count[1]; ++dy) {
-        int cy = lo[1] + dy;
-        cy = (cy % g.n[1] + g.n[1]) % g.n[1];
+        const int cy = wrap(lo[1] + dy, g.n[1]);
+        const std::size_t row = (static_cast<std::size_t>(cz) * g.n[1] + cy) * g.n[0];
         for (int dx = 0; dx < count[0]; ++dx) {
-          int cx = lo[0] + dx;
-          cx = (cx % g.n[0] + g.n[0]) % g.n[0];
-          const std::size_t c = (static_cast<std::size_t>(cz) * g.n[1] + cy) * g.n[0] + cx;
-          for (std::uint32_t k = g.start[c]; k < g.start[c + 1]; ++k) {
-            const std::uint32_t j = g.members[k];
-            if (j == i) continue;
-            const Vec3 d = box.min_image(xi - state.position[j]);
-            const double cut = ri + state.radius[j] + skin_;
-            if (dot(d, d) < cut * cut) out.push_back(j);
+          const std::size_t c = row + static_cast<std::size_t>(wrap(lo[0] + dx, g.n[0]));
+          const std::uint32_t end = g.start[c + 1];
+          for (std::uint32_t k = g.start[c]; k < end; ++k) {
+            const Grid::Entry& e = g.packed[k];
+            const Vec3 d = box.min_image(xi - e.position);
+            const double cut = ri + e.radius + skin_;
+            if (dot(d, d) < cut * cut && g.members[k] != i) out.push_back(g.members[k]);
           }
         }
       }

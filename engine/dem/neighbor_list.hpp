@@ -51,6 +51,12 @@ class NeighborList {
     double r_max = 0.0;
     std::vector<std::uint32_t> start;    // size cells + 1
     std::vector<std::uint32_t> members;  // particle indices, cell by cell, ascending within a cell
+    // Position and radius in member order: a cell's candidates are read from contiguous memory.
+    struct Entry {
+      Vec3 position;
+      double radius;
+    };
+    std::vector<Entry> packed;
     std::size_t count = 0;
     int cell_of(const Vec3& p) const;
   };

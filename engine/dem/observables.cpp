@@ -18,16 +18,75 @@ double lens_volume(double a, double b, double d) {
   const double h = a + b - d;
   return 3.14159265358979323846 * h * h * (d * d + 2 * d * (a + b) - 3 * (a - b) * (a - b)) / (12 * d);
 }
+
+
+// The system's own list when it is current, else a fresh one (skin 0) in `fallback`.
+const NeighborList& contact_list(const System& system, NeighborList& fallback) {
+  if (system.neighbors_current()) return system.neighbors();
+  fallback.build(system.state(), system.box());
+  return fallback;
+}
+
+// Calls on(i, j, d, r, overlap, k_n) for every ordered pair (i, j) in contact, rows in order.
+template <class OnContact>
+void walk_contacts(const System& system, const NeighborList& list, OnContact&& on) {
+  const ParticleState& s = system.state();
+  const PeriodicBox& box = system.box();
+  const PairTable& pairs = system.pairs();
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (std::uint32_t j : list.neighbors(i)) {
+      const Vec3 d = box.min_image(s.position[i] - s.position[j]);
+      const double r = norm(d);
+      const double overlap = s.radius[i] + s.radius[j] - r;
+      if (!(overlap > 0.0) || r == 0.0) continue;
+      on(i, j, d, r, overlap, pairs.k_n(s.species[i], s.species[j]));
+    }
+}
+
 }  // namespace
+
+RelaxationMetrics relaxation_metrics(const System& system) {
+  NeighborList fallback(0.0);
+  const NeighborList& list = contact_list(system, fallback);
+  RelaxationMetrics out;
+  const std::size_t n = system.state().size();
+  double sum_force = 0.0, sum_net = 0.0;
+  std::size_t with_contacts = 0, current = n;
+  Vec3 net{};
+  auto close_row = [&] {
+    if (current < n) {
+      ++with_contacts;
+      sum_net += norm(net);
+    }
+  };
+  walk_contacts(system, list, [&](std::size_t i, std::uint32_t j, const Vec3& d, double r, double overlap, double k) {
+    if (i != current) {
+      close_row();
+      current = i;
+      net = Vec3{};
+    }
+    const double fn = LinearNormal::force(k, overlap);
+    net += d * (fn / r);
+    if (j < i) return;
+    ++out.contacts;
+    out.max_overlap = std::max(out.max_overlap, overlap);
+    out.strain_energy += LinearNormal::energy(k, overlap);
+    sum_force += fn;
+  });
+  close_row();
+  if (out.contacts > 0 && sum_force > 0.0)
+    out.unbalanced_force_ratio = (sum_net / static_cast<double>(with_contacts)) /
+                                 (sum_force / static_cast<double>(out.contacts));
+  return out;
+}
 
 ContactSummary summarize_contacts(const System& system) {
   const ParticleState& s = system.state();
   const PeriodicBox& box = system.box();
-  const PairTable& pairs = system.pairs();
   const std::size_t n = s.size();
-  const std::size_t ns = pairs.species_count();
-  NeighborList list(0.0);
-  list.build(s, box);
+  const std::size_t ns = system.pairs().species_count();
+  NeighborList fallback(0.0);
+  const NeighborList& list = contact_list(system, fallback);
 
   ContactSummary out;
   out.contacts_per_pair.assign(ns * ns, 0);
@@ -35,28 +94,21 @@ ContactSummary summarize_contacts(const System& system) {
   std::vector<std::uint32_t> degree(n, 0);
   std::vector<double> stiffness_load(n, 0.0);  // sum_j k_ij (1/m_i + 1/sqrt(m_i m_j)), 1/s^2
   double sum_force = 0.0, virial = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::uint32_t j : list.neighbors(i)) {
-      const Vec3 d = box.min_image(s.position[i] - s.position[j]);
-      const double r = norm(d);
-      const double overlap = s.radius[i] + s.radius[j] - r;
-      if (!(overlap > 0.0) || r == 0.0) continue;
-      const std::size_t a = s.species[i], b = s.species[j];
-      const double k = pairs.k_n(a, b);
-      const double fn = LinearNormal::force(k, overlap);
-      net[i] += d * (fn / r);
-      ++degree[i];
-      stiffness_load[i] += k * (s.inv_mass[i] + std::sqrt(s.inv_mass[i] * s.inv_mass[j]));
-      if (j < i) continue;  // the pair quantities once
-      ++out.contacts;
-      ++out.contacts_per_pair[std::min(a, b) * ns + std::max(a, b)];
-      out.strain_energy += LinearNormal::energy(k, overlap);
-      out.max_overlap = std::max(out.max_overlap, overlap);
-      out.overlap_volume += lens_volume(s.radius[i], s.radius[j], r);
-      sum_force += fn;
-      virial += fn * r;
-    }
-  }
+  walk_contacts(system, list, [&](std::size_t i, std::uint32_t j, const Vec3& d, double r, double overlap, double k) {
+    const double fn = LinearNormal::force(k, overlap);
+    net[i] += d * (fn / r);
+    ++degree[i];
+    stiffness_load[i] += k * (s.inv_mass[i] + std::sqrt(s.inv_mass[i] * s.inv_mass[j]));
+    if (j < i) return;  // the pair quantities once
+    const std::size_t a = s.species[i], b = s.species[j];
+    ++out.contacts;
+    ++out.contacts_per_pair[std::min(a, b) * ns + std::max(a, b)];
+    out.strain_energy += LinearNormal::energy(k, overlap);
+    out.max_overlap = std::max(out.max_overlap, overlap);
+    out.overlap_volume += lens_volume(s.radius[i], s.radius[j], r);
+    sum_force += fn;
+    virial += fn * r;
+  });
   double sum_net = 0.0;
   const double dt2 = system.dt() * system.dt();
   for (std::size_t i = 0; i < n; ++i) {

@@ -34,6 +34,16 @@ struct ContactSummary {
 
 ContactSummary summarize_contacts(const System& system);
 
+// The few numbers a relaxation's stop rule needs, computed without allocating a new list when the
+// system's Verlet list is current (cheap enough to call every few steps).
+struct RelaxationMetrics {
+  std::size_t contacts = 0;
+  double max_overlap = 0.0;             // m
+  double strain_energy = 0.0;           // J
+  double unbalanced_force_ratio = 0.0;  // as in ContactSummary
+};
+RelaxationMetrics relaxation_metrics(const System& system);
+
 // Mean number of species-`a` neighbours of species-`a` particles with centre distance below
 // `distance` (m): the paper's CN with distance = (1 + eps) 2 r_S. Brute-force-free (cell list),
 // periodic; also used on positions read from other codes.

@@ -44,6 +44,7 @@ class Stepper {
   virtual void import_springs(const NeighborList&, const std::vector<SpringRecord>&) {}
   // Forces the next step to rebuild the neighbour list (radii or particles changed).
   void invalidate_neighbors() { stale_ = true; }
+  bool neighbors_stale() const { return stale_; }
 
  protected:
   bool stale_ = true;

@@ -46,6 +46,11 @@ class System {
   const PeriodicBox& box() const { return config_.box; }
   const PairTable& pairs() const { return pairs_; }
   const NeighborList& neighbors() const { return neighbors_; }
+  // True when the Verlet list holds every pair in contact at the current positions (so
+  // observables may use it instead of building their own).
+  bool neighbors_current() const {
+    return !stepper_->neighbors_stale() && !neighbors_.needs_rebuild(state_, config_.box);
+  }
   const EngineConfig& config() const { return config_; }
   const std::vector<Species>& species() const { return config_.species; }
 

@@ -204,23 +204,26 @@ class Runner {
     system_ = std::make_unique<vem::dem::System>(cfg, std::move(st));
     log_engine();
 
-    vem::dem::ContactSummary last;
-    RelaxationOutcome growth_total;
+    RelaxationOutcome growth_total, last;
     for (int k = 1; k <= m; ++k) {
       system_->set_species_radius(kStructural, r0 * (k + 1));
-      const auto out = relax(*system_, s_.growth.relaxation, t0_, r_s_);
-      growth_total.steps += out.steps;
-      growth_total.t0_spent += out.t0_spent;
-      growth_total.cap_hit = growth_total.cap_hit || out.cap_hit;
-      last = out.summary;
-      report({"growth", k, 0.0, 0.0, rate(), -1.0, out.cap_hit});
+      last = relax(*system_, s_.growth.relaxation, t0_, r_s_, s_.structural.material.k_n);
+      growth_total.steps += last.steps;
+      growth_total.t0_spent += last.t0_spent;
+      growth_total.cap_hit = growth_total.cap_hit || last.cap_hit;
+      report({"growth", k, 0.0, 0.0, rate(), -1.0, last.cap_hit});
     }
-    if (m > 0 && last.max_overlap > s_.growth.relaxation.tol_delta * r_s_) {
+    // The grown structure must be relaxed: the last growth step ended by an equilibrium rule, and
+    // not by force balance with overlaps left (a jammed, stressed structure). "quiet" allows the
+    // transient collisions of a cooling gas.
+    const double tol = s_.growth.relaxation.tol_delta * r_s_;
+    if (m > 0 && (last.cap_hit || (last.stop == "balanced" && last.summary.max_overlap > tol))) {
       std::ostringstream msg;
-      msg << "the structure is still stressed after growth: largest overlap " << last.max_overlap / r_s_
-          << " r_S exceeds /growth/relaxation/tol_delta = " << s_.growth.relaxation.tol_delta
-          << " (unbalanced-force ratio " << last.unbalanced_force_ratio << (growth_total.cap_hit ? ", relaxation cap hit" : "")
-          << "); Phi_S " << s_.structural.volume_fraction
+      msg << "the structure is still stressed after growth: the last growth relaxation ended by "
+          << (last.cap_hit ? "its cap (/growth/relaxation/cap)" : "force balance with overlaps left")
+          << ", largest overlap " << last.summary.max_overlap / r_s_ << " r_S (/growth/relaxation/tol_delta = "
+          << s_.growth.relaxation.tol_delta << "), unbalanced-force ratio " << last.summary.unbalanced_force_ratio
+          << "; Phi_S " << s_.structural.volume_fraction
           << " may be above what growth without friction can reach, or /growth/relaxation/cap is too short";
       throw RunFailure(msg.str());
     }
@@ -457,7 +460,7 @@ class Runner {
       }
       RelaxationOutcome out;
       try {
-        out = relax(*system_, s_.expansion.relaxation, t0_, r_s_);
+        out = relax(*system_, s_.expansion.relaxation, t0_, r_s_, s_.structural.material.k_n);
       } catch (const vem::dem::NumericalBlowUp& e) {
         fail(std::string("at q = ") + format_q(q_of(next)) + ": " + e.what());
       }

@@ -11,7 +11,8 @@ std::uint64_t steps_for(double length_t0, double t0, double dt) {
 }
 }  // namespace
 
-RelaxationOutcome relax(vem::dem::System& system, const RelaxationSpec& spec, double t0, double r_s) {
+RelaxationOutcome relax(vem::dem::System& system, const RelaxationSpec& spec, double t0, double r_s,
+                        double k_ns) {
   RelaxationOutcome out;
   const double dt = system.dt();
   const std::uint64_t min_steps = steps_for(spec.min_length, t0, dt);
@@ -22,15 +23,23 @@ RelaxationOutcome relax(vem::dem::System& system, const RelaxationSpec& spec, do
   } else {
     const std::uint64_t chunk = std::max<std::uint64_t>(1, steps_for(spec.check_every, t0, dt));
     const std::uint64_t cap = std::max<std::uint64_t>(1, steps_for(spec.cap, t0, dt));
+    // "quiet": the mean strain plus kinetic energy per particle is below the elastic energy of one
+    // contact at tol_delta (a gas that cold has collision overlaps of order tol_delta r_S).
+    const double quiet_energy = static_cast<double>(system.state().size()) * 0.5 * k_ns *
+                                (spec.tol_delta * r_s) * (spec.tol_delta * r_s);
     for (;;) {
       if (out.steps >= min_steps) {
-        out.summary = vem::dem::summarize_contacts(system);
-        if (out.summary.max_overlap <= spec.tol_delta * r_s) {
+        const auto m = vem::dem::relaxation_metrics(system);
+        if (m.max_overlap <= spec.tol_delta * r_s) {
           out.stop = "unstressed";
           break;
         }
-        if (out.summary.contacts > 0 && out.summary.unbalanced_force_ratio < spec.tol_F) {
+        if (m.contacts > 0 && m.unbalanced_force_ratio < spec.tol_F) {
           out.stop = "balanced";
+          break;
+        }
+        if (m.strain_energy + system.kinetic_energy() <= quiet_energy) {
+          out.stop = "quiet";
           break;
         }
       }
@@ -44,7 +53,7 @@ RelaxationOutcome relax(vem::dem::System& system, const RelaxationSpec& spec, do
       out.steps += n;
     }
   }
-  if (out.stop == "fixed" || out.steps < min_steps) out.summary = vem::dem::summarize_contacts(system);
+  out.summary = vem::dem::summarize_contacts(system);
   out.t0_spent = static_cast<double>(out.steps) * dt / t0;
   return out;
 }
