@@ -3,11 +3,15 @@
 add_subdirectory(analysis)
 add_subdirectory(liggghts)
 add_subdirectory(studies)
+add_subdirectory(bench)
+add_subdirectory(reproduce)
 
 add_executable(vem
   cli/main.cpp
   cli/command_study.cpp
+  cli/command_bench.cpp
+  cli/command_reproduce.cpp
 )
 target_include_directories(vem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(vem PRIVATE vem_cli_engine vem_studies)
+target_link_libraries(vem PRIVATE vem_cli_engine vem_studies vem_bench vem_reproduce)
 set_target_properties(vem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

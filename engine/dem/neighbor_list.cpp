@@ -166,6 +166,15 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   ++builds_;
 }
 
+std::size_t NeighborList::memory_bytes() const {
+  std::size_t b = (counts_.capacity() + offsets_.capacity() + indices_.capacity()) * sizeof(std::uint32_t) +
+                  reference_position_.capacity() * sizeof(Vec3) + reference_radius_.capacity() * sizeof(double);
+  for (const auto& rows : thread_rows_) b += rows.capacity() * sizeof(std::uint32_t);
+  for (const auto& g : grids_)
+    b += (g.start.capacity() + g.members.capacity()) * sizeof(std::uint32_t) + g.packed.capacity() * sizeof(Grid::Entry);
+  return b;
+}
+
 bool NeighborList::needs_rebuild(const ParticleState& state, const PeriodicBox& box) const {
   const std::size_t n = state.size();
   if (reference_position_.size() != n || offsets_.size() != n + 1) return true;

@@ -43,6 +43,7 @@ class NeighborList {
   const std::vector<std::uint32_t>& indices() const { return indices_; }
   std::size_t entries() const { return indices_.size(); }
   std::size_t builds() const { return builds_; }
+  std::size_t memory_bytes() const;  // heap held by the list and its grids
 
  private:
   struct Grid {

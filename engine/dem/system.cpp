@@ -34,6 +34,14 @@ double System::max_radius() const {
   return r;
 }
 
+std::size_t System::memory_bytes() const {
+  const auto& s = state_;
+  return (s.position.capacity() + s.velocity.capacity() + s.force.capacity() + s.angular_velocity.capacity() +
+          s.torque.capacity()) * sizeof(Vec3) +
+         (s.radius.capacity() + s.inv_mass.capacity() + s.inv_inertia.capacity()) * sizeof(double) +
+         s.species.capacity() + neighbors_.memory_bytes() + stepper_->tangential_state_size() * sizeof(Vec3);
+}
+
 void System::refresh_derived() {
   config_.box.check_minimum_image(max_radius(), config_.skin);
   assign_masses(state_, config_.species, config_.inertia);

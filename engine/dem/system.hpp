@@ -67,6 +67,8 @@ class System {
   void import_springs(const std::vector<SpringRecord>& s) { stepper_->import_springs(neighbors_, s); }
 
   double max_radius() const;
+  // Heap held by the particle arrays, the neighbour list and the stepper's state (bytes).
+  std::size_t memory_bytes() const;
 
  private:
   void refresh_derived();

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "validation_commands.hpp"
 
+
 int main(int argc, char** argv) {
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
@@ -16,6 +17,8 @@ int main(int argc, char** argv) {
   const std::vector<vem::cli::Command> commands = {
       vem::cli::register_run(app, command_line),
       vem::cli::register_study(app, command_line),
+      vem::cli::register_bench(app, command_line),
+      vem::cli::register_reproduce(app, command_line),
   };
   try {
     app.parse(argc, argv);

@@ -1,0 +1,74 @@
+// Study files: strict parsing and the expansion into cases (base, preset, case, seed).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "json_reader.hpp"
+#include "study.hpp"
+
+using namespace vem::studies;
+
+namespace {
+std::string write(const std::string& name, const std::string& text) {
+  const std::string p = ::testing::TempDir() + "/" + name;
+  std::ofstream(p) << text;
+  return p;
+}
+std::string error_of(const std::string& text) {
+  try {
+    const auto s = load_study(write("bad_study.json", text));
+    for (const auto& [name, p] : s.presets) expand_cases(s, name);
+  } catch (const vem::protocol::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+}  // namespace
+
+TEST(Studies, CasesMergeBasePresetCaseAndSeed) {
+  const auto s = load_study(write("s.json", R"({
+    "figure": "figX", "caption": "test", "derive": "inflection_vs_n",
+    "scene": {"structural": {"volume_fraction": 0.3}, "expansion": {"q_max": 1.5}},
+    "presets": {"ci": {"scene": {"structural": {"count": 300}},
+                       "cases": [{"voids": {"count": 100}}, {"voids": {"count": 200}, "structural": {"count": 400}}],
+                       "seeds": [4, 5]}}})"));
+  const auto cases = expand_cases(s, "ci");
+  ASSERT_EQ(cases.size(), 4u);
+  EXPECT_EQ(cases[0].scene.structural.count, 300);
+  EXPECT_EQ(cases[0].scene.voids.count, 100);
+  EXPECT_DOUBLE_EQ(cases[0].scene.structural.volume_fraction, 0.3);
+  EXPECT_EQ(cases[0].seed, 4u);
+  EXPECT_EQ(cases[1].seed, 5u);
+  EXPECT_EQ(cases[2].scene.structural.count, 400);  // the case overrides the preset
+  EXPECT_EQ(cases[3].scene.voids.count, 200);
+  EXPECT_NE(cases[0].scene_hash, cases[1].scene_hash);
+  EXPECT_EQ(cases[2].label, "structural.count 400, voids.count 200, seed 4");  // keys sorted
+}
+
+TEST(Studies, TheRepositorysStudiesAllParseAndExpand) {
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(VEM_SOURCE_DIR "/studies"))
+    if (e.path().extension() == ".json" && e.path().filename().string().rfind("fig", 0) == 0) {
+      const auto s = load_study(e.path().string());
+      ++files;
+      if (!s.uses.empty()) continue;
+      for (const char* preset : {"ci", "paper"}) EXPECT_FALSE(expand_cases(s, preset).empty()) << s.figure << " " << preset;
+    }
+  EXPECT_EQ(files, 8u);
+}
+
+TEST(Studies, ErrorsNameTheFilePresetAndCase) {
+  std::string e = error_of(R"({"figure": "f", "presets": {"ci": {"cases": [{}, {"voids": {"count": -1}}]}}})");
+  EXPECT_NE(e.find("bad_study.json (preset ci, case 1): /voids/count: expected an integer >= 0"), std::string::npos) << e;
+  e = error_of(R"({"figure": "f", "presets": {"ci": {"cases": {"a": 1}}}})");
+  EXPECT_NE(e.find("/presets/ci/cases: expected an array of scene overrides"), std::string::npos) << e;
+  e = error_of(R"({"figure": "f", "presets": {"ci": {"seedz": [1]}}})");
+  EXPECT_NE(e.find("/presets/ci/seedz: unknown key"), std::string::npos) << e;
+  e = error_of(R"({"figure": "f", "derive": "everything", "presets": {"ci": {}}})");
+  EXPECT_NE(e.find("/derive: expected one of"), std::string::npos) << e;
+  e = error_of(R"({"caption": "no figure", "presets": {"ci": {}}})");
+  EXPECT_NE(e.find("/figure: expected the figure's name"), std::string::npos) << e;
+  e = error_of(R"({"figure": "f"})");
+  EXPECT_NE(e.find("/presets: expected presets with cases, or \"uses\""), std::string::npos) << e;
+}

@@ -1,0 +1,28 @@
+#pragma once
+// States for benchmarks: the paper's particles (N_S structural, N_V voids, Phi_S 0.4) brought to a
+// void radius q by a quick, deterministic preparation (the VEM protocol with coarse increments,
+// fixed short relaxations and viscous damping). The timed runs then start from these states.
+#include <cstdint>
+
+#include "dem/system.hpp"
+#include "scene.hpp"
+
+namespace vem::bench {
+
+struct BenchScene {
+  std::int64_t structural = 8000;
+  std::int64_t voids = 4000;
+  double phi_s = 0.4;
+  std::uint64_t seed = 1;
+};
+
+// The scene whose materials, inertia rule and skin every benchmark uses.
+vem::protocol::Scene bench_scene(const BenchScene& b);
+
+// Particles at void radius q (m): positions, velocities, radii, species.
+vem::dem::ParticleState prepare_state(const vem::protocol::Scene& scene, double q);
+
+// The engine configuration of a scene with the given damping (local or viscous).
+vem::dem::EngineConfig bench_config(const vem::protocol::Scene& scene, vem::dem::DampingKind damping);
+
+}  // namespace vem::bench

@@ -1,0 +1,132 @@
+// `vem bench`: particle-steps per second of the engine on the paper's particles in an early (q 0.1)
+// and a dense (q 1.0, Phi_T 0.6) state, on 1 and 2 threads, repeated and interleaved; results
+// to results/bench/. No output during the timed part.
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "bench_state.hpp"
+#include "build_info.hpp"
+#include "machine_info.hpp"
+#include "validation_commands.hpp"
+
+namespace vem::cli {
+
+namespace {
+
+struct BenchArgs {
+  std::int64_t structural = 8000, voids = 4000;
+  std::uint64_t steps = 2000;
+  int reps = 3;
+  std::string out = "results/bench";
+  std::vector<int> threads = {1, 2};
+};
+
+struct Sample {
+  std::string state, damping;
+  int threads;
+  std::vector<double> rate;  // particle-steps per second
+  double rebuilds_per_1000 = 0;
+  double bytes_per_particle = 0;
+  double contacts_per_particle = 0;
+};
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+int run(const BenchArgs& a, const std::string& command_line) {
+  const auto scene = vem::bench::bench_scene({a.structural, a.voids, 0.4, 1});
+  std::cerr << "preparing states (N_S " << a.structural << ", N_V " << a.voids << ") ...\n";
+  const std::map<std::string, vem::dem::ParticleState> states = {
+      {"early q 0.1", vem::bench::prepare_state(scene, 0.1)},
+      {"dense q 1.0", vem::bench::prepare_state(scene, 1.0)}};
+  const std::vector<std::pair<std::string, vem::dem::DampingKind>> dampings = {
+      {"local", vem::dem::DampingKind::local}, {"viscous", vem::dem::DampingKind::viscous}};
+  std::vector<Sample> samples;
+  for (const auto& [name, st] : states)
+    for (const auto& [dname, d] : dampings)
+      for (int threads : a.threads) samples.push_back({name, dname, threads, {}, 0, 0, 0});
+
+  for (int rep = 0; rep < a.reps; ++rep)
+    for (auto& smp : samples) {
+      omp_set_num_threads(smp.threads);
+      vem::dem::System sys(vem::bench::bench_config(scene, smp.damping == "local" ? vem::dem::DampingKind::local
+                                                                                  : vem::dem::DampingKind::viscous),
+                           states.at(smp.state));
+      sys.advance(200);  // warm-up: list built, caches warm
+      const std::size_t builds0 = sys.neighbors().builds();
+      const auto t0 = std::chrono::steady_clock::now();
+      sys.advance(a.steps);
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      smp.rate.push_back(static_cast<double>(sys.state().size()) * static_cast<double>(a.steps) / wall);
+      smp.rebuilds_per_1000 = 1000.0 * static_cast<double>(sys.neighbors().builds() - builds0) / static_cast<double>(a.steps);
+      smp.bytes_per_particle = static_cast<double>(sys.memory_bytes()) / static_cast<double>(sys.state().size());
+      smp.contacts_per_particle = static_cast<double>(sys.neighbors().entries()) / static_cast<double>(sys.state().size());
+      std::cerr << "rep " << rep + 1 << "/" << a.reps << " " << smp.state << " " << smp.damping << " " << smp.threads
+                << " thread(s): " << smp.rate.back() / 1e6 << " M particle-steps/s\n";
+    }
+
+  std::ostringstream md;
+  const std::time_t now = std::time(nullptr);
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+  md << "# Engine benchmark\n\n"
+     << "- command: `" << command_line << "`\n- commit: " << build_commit() << " (engine " << build_engine_id()
+     << ", " << build_compiler() << ", " << build_flags() << ")\n- machine: " << vem::protocol::machine_description()
+     << "\n- date: " << date << "\n- scene: N_S " << a.structural << ", N_V " << a.voids
+     << ", Phi_S 0.4, the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
+     << scene.skin << " r_S; " << a.steps << " timed steps after 200 warm-up steps, " << a.reps
+     << " repetitions interleaved\n\n"
+     << "| state | damping | threads | median M particle-steps/s | min | max | list entries / particle | rebuilds / 1000 steps | bytes / particle |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  std::ofstream csv_dummy;
+  std::ostringstream csv;
+  csv << "state,damping,threads,median,min,max,entries_per_particle,rebuilds_per_1000,bytes_per_particle\n";
+  char line[256];
+  for (const auto& s : samples) {
+    const double med = median(s.rate) / 1e6, lo = *std::min_element(s.rate.begin(), s.rate.end()) / 1e6,
+                 hi = *std::max_element(s.rate.begin(), s.rate.end()) / 1e6;
+    std::snprintf(line, sizeof line, "| %s | %s | %d | %.2f | %.2f | %.2f | %.1f | %.1f | %.0f |\n", s.state.c_str(),
+                  s.damping.c_str(), s.threads, med, lo, hi, s.contacts_per_particle, s.rebuilds_per_1000,
+                  s.bytes_per_particle);
+    md << line;
+    std::snprintf(line, sizeof line, "%s,%s,%d,%.4g,%.4g,%.4g,%.3g,%.3g,%.4g\n", s.state.c_str(), s.damping.c_str(),
+                  s.threads, med * 1e6, lo * 1e6, hi * 1e6, s.contacts_per_particle, s.rebuilds_per_1000,
+                  s.bytes_per_particle);
+    csv << line;
+  }
+  std::cout << md.str();
+  std::filesystem::create_directories(a.out);
+  std::ofstream(a.out + "/engine.md") << md.str();
+  std::ofstream(a.out + "/engine.csv") << csv.str();
+  std::cerr << "written " << a.out << "/engine.md and engine.csv\n";
+  return 0;
+}
+
+}  // namespace
+
+Command register_bench(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* sub = app.add_subcommand("bench", "Time the engine on the paper's particles (early and dense states)");
+  sub->add_option("--structural", args->structural, "N_S")->capture_default_str();
+  sub->add_option("--voids", args->voids, "N_V")->capture_default_str();
+  sub->add_option("--steps", args->steps, "Timed steps per repetition")->capture_default_str();
+  sub->add_option("--reps", args->reps, "Repetitions")->capture_default_str();
+  sub->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
+  sub->add_option("--threads", args->threads, "Thread counts to time")->delimiter(',');
+  return {sub, [args, command_line] { return run(*args, command_line); }};
+}
+
+}  // namespace vem::cli

@@ -1,0 +1,178 @@
+// `vem reproduce-paper [--preset ci|paper] [--only figN,...]`: runs the studies' cases (cached,
+// across the cores), derives every figure, and writes results/<preset>/: per figure the data,
+// the plot, and REPORT.md with every published number against its reproduction.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "build_info.hpp"
+#include "case_runner.hpp"
+#include "figure.hpp"
+#include "json_reader.hpp"
+#include "machine_info.hpp"
+#include "report.hpp"
+#include "validation_commands.hpp"
+
+namespace vem::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct ReproduceArgs {
+  std::string preset = "ci";
+  std::vector<std::string> only;
+  std::string cache = "runs/cases";
+  std::string out;        // default results/<preset>
+  std::string reference;  // default <out>/values.json as committed
+  std::string studies = "studies";
+  std::string published = "validation/published/paper_values.json";
+  int jobs = 0;
+  std::size_t resamples = 400;
+  bool check = false;
+};
+
+std::string self_binary() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) throw std::runtime_error("cannot locate the vem binary (/proc/self/exe)");
+  buf[n] = 0;
+  return buf;
+}
+
+int run(const ReproduceArgs& a, const std::string& command_line) {
+  try {
+    const std::string out = a.out.empty() ? "results/" + a.preset : a.out;
+    const std::string reference_path = a.reference.empty() ? out + "/values.json" : a.reference;
+    nlohmann::json reference;
+    if (a.check) {
+      std::ifstream in(reference_path);
+      if (!in) throw vem::protocol::InputError(reference_path + ": no reference values to check against");
+      reference = nlohmann::json::parse(in);
+    }
+    // Studies, in figure order; the selection plus what it uses.
+    std::map<std::string, vem::studies::StudySpec> studies;
+    for (const auto& e : fs::directory_iterator(a.studies))
+      if (e.path().extension() == ".json" && e.path().filename().string().rfind("fig", 0) == 0) {
+        auto s = vem::studies::load_study(e.path().string());
+        studies[s.figure] = s;
+      }
+    std::vector<std::string> selected = a.only;
+    if (selected.empty())
+      for (const auto& [fig, s] : studies) selected.push_back(fig);
+    std::set<std::string> needed;
+    for (const auto& fig : selected) {
+      if (!studies.count(fig)) throw vem::protocol::InputError("--only: no study " + fig + " in " + a.studies);
+      needed.insert(fig);
+      for (const auto& u : studies[fig].uses) needed.insert(u);
+    }
+    std::vector<vem::studies::Case> cases;
+    for (const auto& fig : needed) {
+      if (!studies.count(fig)) throw vem::protocol::InputError(fig + " is used but has no study file");
+      for (auto& c : vem::studies::expand_cases(studies[fig], a.preset)) cases.push_back(c);
+    }
+    vem::studies::RunnerOptions o;
+    o.cache_dir = a.cache;
+    o.jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    o.vem_binary = self_binary();
+    o.engine_id = build_engine_id();
+    o.log = [](const std::string& m) { std::cerr << m << "\n"; };
+    const auto results = vem::studies::run_cases(cases, o);
+    vem::reproduce::ResultsByFigure by_figure;
+    std::size_t cached = 0;
+    std::set<std::string> dirs;
+    double wall = 0;
+    for (const auto& r : results) {
+      by_figure[r.c.figure].push_back(r);
+      if (dirs.insert(r.dir).second) {
+        wall += r.wall_time;
+        cached += r.cached;
+      }
+    }
+    const auto published = vem::reproduce::load_published(a.published);
+    vem::reproduce::DeriveOptions dopt;
+    dopt.resamples = a.resamples;
+    std::vector<vem::reproduce::FigureResult> figures;
+    for (const auto& fig : selected) {
+      std::cerr << "deriving " << fig << " ...\n";
+      figures.push_back(vem::reproduce::derive_figure(studies[fig], by_figure, published, dopt));
+      const std::string note = vem::reproduce::write_figure(out, figures.back());
+      if (!note.empty()) std::cerr << fig << ": " << note << "\n";
+    }
+    vem::reproduce::Provenance p;
+    p.command = command_line;
+    p.commit = build_commit();
+    p.engine_id = build_engine_id();
+    p.compiler = build_compiler();
+    p.machine = vem::protocol::machine_description();
+    const std::time_t now = std::time(nullptr);
+    char date[32];
+    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    p.date = date;
+    p.preset = a.preset;
+    p.wall_time = wall;
+    p.runs_total = dirs.size();
+    p.runs_cached = cached;
+    vem::reproduce::write_report(out + "/REPORT.md", p, published, figures);
+    const auto values = vem::reproduce::values_json(p, figures);
+    std::ofstream(out + "/values.json") << values.dump(2) << "\n";
+
+    // Summary on stdout.
+    int failed_laws = 0;
+    for (const auto& f : figures) {
+      for (const auto& c : f.comparisons)
+        std::printf("%-5s %-22s published %-10.4g reproduced %-10.4g +- %-8.2g (%+.2f sigma) %s\n", f.figure.c_str(),
+                    c.id.c_str(), c.published, c.value, c.uncertainty, c.deviation_sigma, c.pass ? "" : "  outside tolerance");
+      for (const auto& l : f.laws) {
+        std::printf("%-5s law: %s: %s (%s)\n", f.figure.c_str(), l.name.c_str(), l.pass ? "holds" : "BROKEN", l.detail.c_str());
+        failed_laws += !l.pass;
+      }
+    }
+    std::printf("written %s/REPORT.md and %s/values.json\n", out.c_str(), out.c_str());
+    if (a.check) {
+      const auto drifts = vem::reproduce::drift(reference, values, 3.0);
+      for (const auto& d : drifts) std::printf("drift: %s\n", d.c_str());
+      if (failed_laws || !drifts.empty()) {
+        std::printf("check FAILED: %d broken law(s), %zu drifted value(s)\n", failed_laws, drifts.size());
+        return 4;
+      }
+      std::printf("check passed: every law holds, no value drifted beyond 3 combined sigma from %s\n", reference_path.c_str());
+    }
+    return 0;
+  } catch (const vem::protocol::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}
+
+}  // namespace
+
+Command register_reproduce(CLI::App& app, const std::string& command_line) {
+  auto args = std::make_shared<ReproduceArgs>();
+  CLI::App* sub = app.add_subcommand("reproduce-paper", "Regenerate results/<preset>/: every figure, the comparison with the paper, REPORT.md");
+  sub->add_option("--preset", args->preset, "ci or paper")->capture_default_str();
+  sub->add_option("--only", args->only, "Figures to derive, e.g. fig1,fig2 (their dependencies run too)")->delimiter(',');
+  sub->add_option("--cache", args->cache, "Folder of cached case runs")->capture_default_str();
+  sub->add_option("-o,--out", args->out, "Output folder (default results/<preset>)");
+  sub->add_option("--reference", args->reference, "values.json to check against (default: the output folder's, read before it is rewritten)");
+  sub->add_option("--studies", args->studies, "Folder of the study files")->capture_default_str();
+  sub->add_option("--published", args->published, "The published values")->capture_default_str();
+  sub->add_option("-J,--jobs", args->jobs, "Cases at once (default: the number of cores)");
+  sub->add_option("--resamples", args->resamples, "Bootstrap resamples over seeds")->capture_default_str();
+  sub->add_flag("--check", args->check, "Exit 4 when a published law breaks or a value drifts from the reference");
+  return {sub, [args, command_line] { return run(*args, command_line); }};
+}
+
+}  // namespace vem::cli

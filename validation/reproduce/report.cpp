@@ -1,0 +1,128 @@
+#include "report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace vem::reproduce {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string g(double x, int digits = 4) {
+  if (!std::isfinite(x)) return "-";
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*g", digits, x);
+  return b;
+}
+
+std::string duration(double s) {
+  char b[32];
+  if (s < 120) std::snprintf(b, sizeof b, "%.0f s", s);
+  else if (s < 7200) std::snprintf(b, sizeof b, "%.1f min", s / 60);
+  else std::snprintf(b, sizeof b, "%.2f h", s / 3600);
+  return b;
+}
+
+}  // namespace
+
+std::string write_figure(const std::string& dir, const FigureResult& f) {
+  const fs::path d = fs::path(dir) / f.figure;
+  fs::create_directories(d);
+  for (const auto& [name, text] : f.tables) std::ofstream(d / name) << text;
+  if (f.gnuplot.empty()) return "no plot";
+  std::ofstream(d / "plot.gp") << "# " << f.figure << ": " << f.caption << "\n"
+                               << "set terminal svg size 900,600 dynamic enhanced\nset output 'plot.svg'\n"
+                               << f.gnuplot << "set terminal pngcairo size 900,600 enhanced\nset output 'plot.png'\nreplot\n";
+  const std::string cmd = "cd '" + d.string() + "' && gnuplot plot.gp > gnuplot.log 2>&1";
+  if (std::system(cmd.c_str()) != 0) return "gnuplot failed (see " + (d / "gnuplot.log").string() + ")";
+  fs::remove(d / "gnuplot.log");
+  return "";
+}
+
+void write_report(const std::string& path, const Provenance& p, const PublishedValues& published,
+                  const std::vector<FigureResult>& figures) {
+  std::ostringstream o;
+  o << "# Reproduction of Schenker et al. 2009: `" << p.preset << "` preset\n\n"
+    << "- command: `" << p.command << "`\n- commit: " << p.commit << " (engine " << p.engine_id << ", " << p.compiler
+    << ")\n- machine: " << p.machine << "\n- date: " << p.date << "\n- runs: " << p.runs_total << " (" << p.runs_cached
+    << " from the cache); total run time of the runs " << duration(p.wall_time) << "\n- published values: "
+    << published.source << "\n- tolerance: " << published.tolerance_rule << "\n\n";
+  o << "Every number below was produced by the command above; the per-figure folders hold the data (CSV) and the "
+       "plots (plot.svg, plot.png) in the paper's axes with the published fit beside the reproduced points.\n\n";
+  o << "## Published values against the reproduction\n\n"
+    << "| figure | quantity | where | published | reproduced | deviation (combined sigma) | within tolerance | run time |\n"
+    << "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& f : figures)
+    for (const auto& c : f.comparisons) {
+      const auto& pub = published.at(c.id);
+      o << "| " << f.figure << " | " << pub.quantity << " | " << pub.where << " | " << g(c.published)
+        << (c.published_error > 0 ? " +- " + g(c.published_error, 2) : "") << " | " << g(c.value)
+        << (std::isfinite(c.uncertainty) ? " +- " + g(c.uncertainty, 2) : "") << " | " << g(c.deviation_sigma, 3)
+        << " | " << (c.pass ? "yes" : "**no**") << " | " << duration(f.run_time) << " |\n";
+    }
+  o << "\n## Published laws (CI guards these)\n\n| figure | law | holds | measured |\n|---|---|---|---|\n";
+  for (const auto& f : figures)
+    for (const auto& l : f.laws)
+      o << "| " << f.figure << " | " << l.name << " | " << (l.pass ? "yes" : "**no**") << " | " << l.detail << " |\n";
+  o << "\n## Where the paper contradicts itself\n\n";
+  for (const auto& c : published.contradictions) o << "- " << c.text << "\n";
+  bool said = false;
+  for (const auto& f : figures)
+    for (const auto& n : f.notes)
+      if (n.rfind("Eq. 3 vs Eq. 8", 0) == 0) {
+        o << "- Reproduced: " << n << "\n";
+        said = true;
+      }
+  if (!said) o << "- (fig8 was not part of this report: the Eq. 3 / Eq. 8 question is answered there.)\n";
+  for (const auto& f : figures) {
+    o << "\n## " << f.figure << "\n\n" << f.caption << "\n\n";
+    o << "Runs: " << f.runs << ", run time " << duration(f.run_time) << ". Data and plot: `" << f.figure << "/`.\n\n";
+    if (!f.gnuplot.empty()) o << "![" << f.figure << "](" << f.figure << "/plot.png)\n\n";
+    for (const auto& n : f.notes) o << "- " << n << "\n";
+  }
+  fs::create_directories(fs::path(path).parent_path());
+  std::ofstream(path) << o.str();
+}
+
+nlohmann::json values_json(const Provenance& p, const std::vector<FigureResult>& figures) {
+  nlohmann::json j;
+  j["preset"] = p.preset;
+  j["commit"] = p.commit;
+  j["engine_id"] = p.engine_id;
+  j["comparisons"] = nlohmann::json::array();
+  j["laws"] = nlohmann::json::array();
+  for (const auto& f : figures) {
+    for (const auto& c : f.comparisons)
+      j["comparisons"].push_back({{"figure", f.figure}, {"id", c.id}, {"value", c.value},
+                                  {"uncertainty", std::isfinite(c.uncertainty) ? c.uncertainty : -1.0},
+                                  {"deviation_sigma", std::isfinite(c.deviation_sigma) ? c.deviation_sigma : 1e300},
+                                  {"pass", c.pass}, {"note", c.note}});
+    for (const auto& l : f.laws) j["laws"].push_back({{"figure", f.figure}, {"law", l.name}, {"pass", l.pass}, {"detail", l.detail}});
+  }
+  return j;
+}
+
+std::vector<std::string> drift(const nlohmann::json& reference, const nlohmann::json& now, double sigma) {
+  std::vector<std::string> out;
+  std::map<std::string, nlohmann::json> ref;
+  for (const auto& c : reference.at("comparisons")) ref[c.at("figure").get<std::string>() + "/" + c.at("id").get<std::string>()] = c;
+  for (const auto& c : now.at("comparisons")) {
+    const std::string key = c.at("figure").get<std::string>() + "/" + c.at("id").get<std::string>();
+    const auto it = ref.find(key);
+    if (it == ref.end()) continue;
+    const double a = it->second.at("value"), b = c.at("value");
+    const double ua = std::max(0.0, it->second.at("uncertainty").get<double>()), ub = std::max(0.0, c.at("uncertainty").get<double>());
+    const double u = std::sqrt(ua * ua + ub * ub);
+    if (!(std::abs(a - b) <= sigma * u) && a != b)
+      out.push_back(key + ": " + g(b) + " now, " + g(a) + " in the reference (combined uncertainty " + g(u, 2) + ")");
+  }
+  return out;
+}
+
+}  // namespace vem::reproduce

@@ -1,0 +1,31 @@
+#pragma once
+// Writing a figure's folder (tables, gnuplot script, SVG and PNG) and the preset's REPORT.md and
+// values.json (the machine-readable comparisons and law checks, the reference for drift checks).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "figure.hpp"
+
+namespace vem::reproduce {
+
+struct Provenance {
+  std::string command, commit, engine_id, compiler, machine, date, preset;
+  double wall_time = 0.0;
+  std::size_t runs_total = 0, runs_cached = 0;
+};
+
+// Writes DIR/<figure>/ (tables, plot.gp, plot.svg, plot.png); returns a note when gnuplot failed.
+std::string write_figure(const std::string& dir, const FigureResult& f);
+
+void write_report(const std::string& path, const Provenance& p, const PublishedValues& published,
+                  const std::vector<FigureResult>& figures);
+
+nlohmann::json values_json(const Provenance& p, const std::vector<FigureResult>& figures);
+
+// Drift of `now` against `reference` (both values_json): a list of human-readable failures, empty
+// when every comparison present in both moved by at most `sigma` combined uncertainties.
+std::vector<std::string> drift(const nlohmann::json& reference, const nlohmann::json& now, double sigma);
+
+}  // namespace vem::reproduce
