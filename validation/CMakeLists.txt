@@ -11,7 +11,8 @@ add_executable(vem
   cli/command_study.cpp
   cli/command_bench.cpp
   cli/command_reproduce.cpp
+  cli/command_crosscheck.cpp
 )
 target_include_directories(vem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(vem PRIVATE vem_cli_engine vem_studies vem_bench vem_reproduce)
+target_link_libraries(vem PRIVATE vem_cli_engine vem_studies vem_bench vem_reproduce vem_liggghts)
 set_target_properties(vem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

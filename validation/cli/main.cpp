@@ -6,7 +6,6 @@
 #include "commands.hpp"
 #include "validation_commands.hpp"
 
-
 int main(int argc, char** argv) {
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
@@ -19,6 +18,7 @@ int main(int argc, char** argv) {
       vem::cli::register_study(app, command_line),
       vem::cli::register_bench(app, command_line),
       vem::cli::register_reproduce(app, command_line),
+      vem::cli::register_crosscheck(app, command_line),
   };
   try {
     app.parse(argc, argv);
