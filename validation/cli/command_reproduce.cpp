@@ -86,12 +86,18 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
     o.vem_binary = self_binary();
     o.engine_id = build_engine_id();
     o.log = [](const std::string& m) { std::cerr << m << "\n"; };
+    o.keep_going = true;  // a failed case is a result: reported, and the figures use the rest
     const auto results = vem::studies::run_cases(cases, o);
     vem::reproduce::ResultsByFigure by_figure;
     std::size_t cached = 0;
     std::set<std::string> dirs;
     double wall = 0;
+    std::vector<std::string> failed_runs;
     for (const auto& r : results) {
+      if (r.failed) {
+        failed_runs.push_back(r.c.figure + " " + r.c.label + ": " + r.failure);
+        continue;
+      }
       by_figure[r.c.figure].push_back(r);
       if (dirs.insert(r.dir).second) {
         wall += r.wall_time;
@@ -122,6 +128,7 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
     p.wall_time = wall;
     p.runs_total = dirs.size();
     p.runs_cached = cached;
+    p.failed_runs = failed_runs;
     vem::reproduce::write_report(out + "/REPORT.md", p, published, figures);
     const auto values = vem::reproduce::values_json(p, figures);
     std::ofstream(out + "/values.json") << values.dump(2) << "\n";
@@ -137,12 +144,14 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
         failed_laws += !l.pass;
       }
     }
+    for (const auto& f : failed_runs) std::printf("failed run: %s\n", f.c_str());
     std::printf("written %s/REPORT.md and %s/values.json\n", out.c_str(), out.c_str());
     if (a.check) {
       const auto drifts = vem::reproduce::drift(reference, values, 3.0);
       for (const auto& d : drifts) std::printf("drift: %s\n", d.c_str());
-      if (failed_laws || !drifts.empty()) {
-        std::printf("check FAILED: %d broken law(s), %zu drifted value(s)\n", failed_laws, drifts.size());
+      if (failed_laws || !drifts.empty() || !failed_runs.empty()) {
+        std::printf("check FAILED: %d broken law(s), %zu drifted value(s), %zu failed run(s)\n", failed_laws,
+                    drifts.size(), failed_runs.size());
         return 4;
       }
       std::printf("check passed: every law holds, no value drifted beyond 3 combined sigma from %s\n", reference_path.c_str());

@@ -55,6 +55,12 @@ void write_report(const std::string& path, const Provenance& p, const PublishedV
     << published.source << "\n- tolerance: " << published.tolerance_rule << "\n\n";
   o << "Every number below was produced by the command above; the per-figure folders hold the data (CSV) and the "
        "plots (plot.svg, plot.png) in the paper's axes with the published fit beside the reproduced points.\n\n";
+  if (!p.failed_runs.empty()) {
+    o << "## Runs that stopped before the end\n\nThese runs refused to go on (their figures use the others); each line "
+         "is the run's own diagnostic.\n\n";
+    for (const auto& f : p.failed_runs) o << "- " << f << "\n";
+    o << "\n";
+  }
   o << "## Published values against the reproduction\n\n"
     << "| figure | quantity | where | published | reproduced | deviation (combined sigma) | within tolerance | run time |\n"
     << "|---|---|---|---|---|---|---|---|\n";

@@ -14,6 +14,7 @@ struct Provenance {
   std::string command, commit, engine_id, compiler, machine, date, preset;
   double wall_time = 0.0;
   std::size_t runs_total = 0, runs_cached = 0;
+  std::vector<std::string> failed_runs;  // figure, case, and why the run stopped
 };
 
 // Writes DIR/<figure>/ (tables, plot.gp, plot.svg, plot.png); returns a note when gnuplot failed.

@@ -95,6 +95,15 @@ std::string duration(double s) {
   return b;
 }
 
+// The last non-empty line of a run's log: why it stopped.
+std::string last_message(const std::string& log) {
+  std::ifstream in(log);
+  std::string line, last = "(no log)";
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \r") != std::string::npos) last = line;
+  return last;
+}
+
 std::string progress(std::size_t done, std::size_t total) {
   char b[48];
   std::snprintf(b, sizeof b, "[%zu/%zu] ", done, total);
@@ -149,7 +158,7 @@ std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOp
           "/vem.log");
     }
   }
-  if (!failures.empty()) {
+  if (!failures.empty() && !o.keep_going) {
     std::string m = std::to_string(failures.size()) + " case(s) failed:";
     for (const auto& f : failures) m += "\n  " + f;
     throw std::runtime_error(m);
@@ -161,7 +170,12 @@ std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOp
     r.dir = case_dir(c, o);
     r.cached = std::find_if(todo.begin(), todo.end(), [&](std::size_t k) { return case_dir(cases[k], o) == r.dir; }) == todo.end();
     r.wall_time = run_wall(r.dir);
-    r.curve = read_curve_json(r.dir + "/curve.json");
+    if (finished(r.dir)) {
+      r.curve = read_curve_json(r.dir + "/curve.json");
+    } else {
+      r.failed = true;
+      r.failure = last_message(r.dir + "/vem.log");
+    }
     out.push_back(std::move(r));
   }
   return out;

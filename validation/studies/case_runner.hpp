@@ -19,6 +19,8 @@ struct RunnerOptions {
   std::string vem_binary;    // the `vem` executable to start
   std::string engine_id;     // build identity (vem::build_engine_id())
   std::function<void(const std::string&)> log;
+  // Go on when a case fails and return it marked (its reason from its log) instead of throwing.
+  bool keep_going = false;
 };
 
 struct CaseResult {
@@ -27,9 +29,12 @@ struct CaseResult {
   bool cached = false;
   double wall_time = 0.0;  // s, of the run itself (cumulative over resumes)
   std::vector<vem::protocol::CycleRecord> curve;
+  bool failed = false;
+  std::string failure;  // the run's last message (its vem.log)
 };
 
-// Throws std::runtime_error naming the failed cases (their folders keep log and checkpoint).
+// Throws std::runtime_error naming the failed cases (their folders keep log and checkpoint),
+// unless options.keep_going.
 std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOptions& options);
 
 std::string case_dir(const Case& c, const RunnerOptions& options);
