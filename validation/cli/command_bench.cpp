@@ -16,6 +16,9 @@
 #include <sstream>
 
 #include "bench_state.hpp"
+#include "deck.hpp"
+#include "deterministic.hpp"
+#include "runner.hpp"
 #include "build_info.hpp"
 #include "machine_info.hpp"
 #include "validation_commands.hpp"
@@ -30,11 +33,13 @@ struct BenchArgs {
   int reps = 3;
   std::string out = "results/bench";
   std::vector<int> threads = {1, 2};
+  std::vector<int> ranks = {1, 2};  // LIGGGHTS; empty or no liggghts on PATH: engine only
 };
 
 struct Sample {
   std::string state, damping;
-  int threads;
+  int threads;  // engine threads, or LIGGGHTS ranks when code == "LIGGGHTS"
+  std::string code = "engine";
   std::vector<double> rate;  // particle-steps per second
   double rebuilds_per_1000 = 0;
   double bytes_per_particle = 0;
@@ -57,10 +62,38 @@ int run(const BenchArgs& a, const std::string& command_line) {
   std::vector<Sample> samples;
   for (const auto& [name, st] : states)
     for (const auto& [dname, d] : dampings)
-      for (int threads : a.threads) samples.push_back({name, dname, threads, {}, 0, 0, 0});
+      for (int threads : a.threads) samples.push_back({name, dname, threads, "engine", {}, 0, 0, 0});
+  const bool with_liggghts = !a.ranks.empty() && !vem::liggghts::find_liggghts().empty();
+  if (with_liggghts)
+    for (const auto& [name, st] : states)
+      for (int ranks : a.ranks) samples.push_back({name, "viscous", ranks, "LIGGGHTS", {}, 0, 0, 0});
+  else
+    std::cerr << "LIGGGHTS not timed (not on PATH or --ranks empty)\n";
+  const std::string lig_dir = "runs/bench-liggghts";
 
   for (int rep = 0; rep < a.reps; ++rep)
     for (auto& smp : samples) {
+      if (smp.code == "LIGGGHTS") {
+        // The same state, viscous damping, the same dt, skin and rebuild rule; time stepping only.
+        vem::dem::System sys(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), states.at(smp.state));
+        std::filesystem::create_directories(lig_dir);
+        vem::liggghts::write_same_state_data(lig_dir + "/state.data", sys, sys.state().velocity, smp.state);
+        double gamma[2] = {0, 0};
+        for (std::size_t i = 0; i < sys.state().size(); ++i)
+          gamma[sys.state().species[i]] = 2.0 * 0.5 / scene.t0() / sys.state().inv_mass[i];
+        std::ofstream(lig_dir + "/in.bench")
+            << "# vem bench: LIGGGHTS on the engine's state, viscous damping, no output while timed\n"
+            << vem::liggghts::deck_header("state.data", sys.pairs(), sys.config().skin)
+            << "timestep        " << vem::liggghts::g17(sys.dt()) << "\n"
+            << vem::liggghts::deck_viscous(gamma) << "run             " << a.steps << "\nprint           \"VEM BENCH COMPLETE\"\n";
+        const auto out = vem::liggghts::run_liggghts({lig_dir, "in.bench", smp.threads, "VEM BENCH COMPLETE"});
+        // LIGGGHTS' own "Loop time" (set-up and neighbour build before the run excluded).
+        const double per_step = out.loop_time / static_cast<double>(out.steps);
+        smp.rate.push_back(static_cast<double>(sys.state().size()) / per_step);
+        std::cerr << "rep " << rep + 1 << "/" << a.reps << " " << smp.state << " LIGGGHTS " << smp.threads
+                  << " rank(s): " << smp.rate.back() / 1e6 << " M particle-steps/s\n";
+        continue;
+      }
       omp_set_num_threads(smp.threads);
       vem::dem::System sys(vem::bench::bench_config(scene, smp.damping == "local" ? vem::dem::DampingKind::local
                                                                                   : vem::dem::DampingKind::viscous),
@@ -89,20 +122,20 @@ int run(const BenchArgs& a, const std::string& command_line) {
      << ", Phi_S 0.4, the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
      << scene.skin << " r_S; " << a.steps << " timed steps after 200 warm-up steps, " << a.reps
      << " repetitions interleaved\n\n"
-     << "| state | damping | threads | median M particle-steps/s | min | max | list entries / particle | rebuilds / 1000 steps | bytes / particle |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
+     << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | list entries / particle | rebuilds / 1000 steps | bytes / particle |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
   std::ofstream csv_dummy;
   std::ostringstream csv;
-  csv << "state,damping,threads,median,min,max,entries_per_particle,rebuilds_per_1000,bytes_per_particle\n";
+  csv << "code,state,damping,threads,median,min,max,entries_per_particle,rebuilds_per_1000,bytes_per_particle\n";
   char line[256];
   for (const auto& s : samples) {
     const double med = median(s.rate) / 1e6, lo = *std::min_element(s.rate.begin(), s.rate.end()) / 1e6,
                  hi = *std::max_element(s.rate.begin(), s.rate.end()) / 1e6;
-    std::snprintf(line, sizeof line, "| %s | %s | %d | %.2f | %.2f | %.2f | %.1f | %.1f | %.0f |\n", s.state.c_str(),
-                  s.damping.c_str(), s.threads, med, lo, hi, s.contacts_per_particle, s.rebuilds_per_1000,
-                  s.bytes_per_particle);
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %.2f | %.2f | %.2f | %.1f | %.1f | %.0f |\n", s.code.c_str(),
+                  s.state.c_str(), s.damping.c_str(), s.threads, med, lo, hi, s.contacts_per_particle,
+                  s.rebuilds_per_1000, s.bytes_per_particle);
     md << line;
-    std::snprintf(line, sizeof line, "%s,%s,%d,%.4g,%.4g,%.4g,%.3g,%.3g,%.4g\n", s.state.c_str(), s.damping.c_str(),
+    std::snprintf(line, sizeof line, "%s,%s,%s,%d,%.4g,%.4g,%.4g,%.3g,%.3g,%.4g\n", s.code.c_str(), s.state.c_str(), s.damping.c_str(),
                   s.threads, med * 1e6, lo * 1e6, hi * 1e6, s.contacts_per_particle, s.rebuilds_per_1000,
                   s.bytes_per_particle);
     csv << line;
@@ -126,6 +159,7 @@ Command register_bench(CLI::App& app, const std::string& command_line) {
   sub->add_option("--reps", args->reps, "Repetitions")->capture_default_str();
   sub->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
   sub->add_option("--threads", args->threads, "Thread counts to time")->delimiter(',');
+  sub->add_option("--ranks", args->ranks, "LIGGGHTS MPI ranks to time (empty: engine only)")->delimiter(',');
   return {sub, [args, command_line] { return run(*args, command_line); }};
 }
 
