@@ -4,3 +4,11 @@ add_library(vem_bench STATIC
 )
 target_include_directories(vem_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vem_bench PUBLIC vem_protocol)
+
+# Microbenchmarks of the engine's kernels (Google Benchmark; run by hand, never in the tests).
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(vem_microbench micro.cpp)
+  target_link_libraries(vem_microbench PRIVATE vem_dem benchmark::benchmark)
+  set_target_properties(vem_microbench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

@@ -1,0 +1,101 @@
+// Microbenchmarks (Google Benchmark) of the engine's kernels on a random overlapping packing:
+// force kernel, neighbour build, integrator, the paper's CN observable, and a whole step, with N
+// from 1e3 to 1e6 (the scaling of one step's cost must be linear). Run by hand:
+//   ./build/vem_microbench --benchmark_out=results/bench/micro.json --benchmark_out_format=json
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "dem/force_kernel.hpp"
+#include "dem/integrator.hpp"
+#include "dem/observables.hpp"
+#include "dem/rng.hpp"
+#include "dem/system.hpp"
+
+namespace {
+
+using namespace vem::dem;
+
+// N spheres of two species (2:1, radii 1 and 0.8) at Phi ~ 0.55, positions uniform: random
+// overlaps of a few per cent, about six contacts per particle, like a compressed VEM state.
+System make_system(std::size_t n, DampingKind damping = DampingKind::local) {
+  const double r1 = 1.0, r2 = 0.8;
+  const double n1 = std::floor(n * 2.0 / 3.0), n2 = static_cast<double>(n) - n1;
+  const double volume = 4.0 / 3.0 * 3.14159265358979 * (n1 * r1 * r1 * r1 + n2 * r2 * r2 * r2) / 0.55;
+  EngineConfig cfg;
+  cfg.species = {{"S", 1000.0, 1e3, 1e-2, 0.0}, {"V", 100.0, 1e2, 1e-2, 0.0}};
+  cfg.box = PeriodicBox::cube(std::cbrt(volume));
+  cfg.skin = 0.1;
+  cfg.damping = {damping, 0.7, 1.0};
+  cfg.inertia = {InertiaKind::floor, 1.0, 0};
+  ParticleState s;
+  Random rng(7);
+  const double l = cfg.box.edges().x;
+  for (std::size_t i = 0; i < n; ++i) {
+    s.position.push_back({rng.uniform() * l, rng.uniform() * l, rng.uniform() * l});
+    const bool big = static_cast<double>(i) < n1;
+    s.radius.push_back(big ? r1 : r2);
+    s.species.push_back(big ? 0 : 1);
+  }
+  System sys(cfg, std::move(s));
+  sys.advance(1);
+  return sys;
+}
+
+void BM_Step(benchmark::State& state) {
+  System sys = make_system(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state) sys.advance(1);
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["list_entries_per_particle"] =
+      static_cast<double>(sys.neighbors().entries()) / static_cast<double>(state.range(0));
+}
+
+void BM_ForceKernel(benchmark::State& state) {
+  System sys = make_system(static_cast<std::size_t>(state.range(0)));
+  ParticleState st = sys.state();
+  NeighborList list(sys.config().skin);
+  list.build(st, sys.box());
+  StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
+  for (auto _ : state) {
+    compute_forces(ctx, NoShear{});
+    benchmark::DoNotOptimize(st.force.data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void BM_NeighborBuild(benchmark::State& state) {
+  System sys = make_system(static_cast<std::size_t>(state.range(0)));
+  NeighborList list(sys.config().skin);
+  for (auto _ : state) {
+    list.build(sys.state(), sys.box());
+    benchmark::DoNotOptimize(list.indices().data());
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void BM_Integrator(benchmark::State& state) {
+  System sys = make_system(static_cast<std::size_t>(state.range(0)));
+  ParticleState st = sys.state();
+  NeighborList list(sys.config().skin);
+  StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
+  std::vector<double> scratch;
+  const LocalDamping damping{0.7};
+  for (auto _ : state) benchmark::DoNotOptimize(integrate(ctx, damping, scratch));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void BM_CoordinationNumber(benchmark::State& state) {
+  System sys = make_system(static_cast<std::size_t>(state.range(0)));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(coordination_number(sys.state().position, sys.state().species, sys.box(), 0, 2.02));
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+}  // namespace
+
+BENCHMARK(BM_Step)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ForceKernel)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeighborBuild)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Integrator)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CoordinationNumber)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK_MAIN();
