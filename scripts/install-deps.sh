@@ -7,6 +7,7 @@ packages=(
   g++ cmake make pkg-config git
   libeigen3-dev libgsl-dev libgtest-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev
   liggghts openmpi-bin gnuplot-nox
+  clang libclang-rt-14-dev
 )
 
 missing=()

@@ -78,15 +78,17 @@ std::int64_t JsonReader::integer(const std::string& key, std::int64_t fallback, 
     // 8000.0 is accepted as 8000; 0.5 is not.
     if (v->is_number_float()) {
       const double x = v->get<double>();
+      // `< hi + 1` (not `<= hi`): double(INT64_MAX) is 2^63, whose conversion would overflow.
       if (std::isfinite(x) && x == std::floor(x) && x >= static_cast<double>(lo) &&
-          x <= static_cast<double>(hi))
+          x < static_cast<double>(hi) + 1.0)
         return static_cast<std::int64_t>(x);
     }
     fail(key, describe(*v), expected);
   }
-  const std::int64_t x = v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(hi)
-                             ? hi + 1
-                             : v->get<std::int64_t>();
+  // An unsigned value above hi is out of range as it is (hi + 1 would overflow for INT64_MAX).
+  if (v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
+    fail(key, describe(*v), expected);
+  const std::int64_t x = v->get<std::int64_t>();
   if (x < lo || x > hi) fail(key, describe(*v), expected);
   return x;
 }

@@ -9,8 +9,13 @@
 #include <numbers>
 #include <sstream>
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include "binary_io.hpp"
 #include "dem/errors.hpp"
@@ -33,7 +38,11 @@ namespace {
 
 constexpr std::uint8_t kStructural = 0;
 constexpr std::uint8_t kVoid = 1;
-constexpr std::uint64_t kCheckpointMagic = 0x31504b4348454d56ULL;  // "VEMCHKP1"
+// "VEMCHKP2": the curve rows are not in the checkpoint but in curve.csv, appended at each
+// checkpoint (so a checkpoint costs O(new rows), not O(curve): a run of 30,000 cycles, r_V0 =
+// 1e-4 r_S with the default increment, spent most of its time rewriting its curve).
+constexpr std::uint64_t kCheckpointMagic = 0x32504b4348454d56ULL;
+constexpr std::uint64_t kCheckpointMagicV1 = 0x31504b4348454d56ULL;  // "VEMCHKP1", curve inside
 constexpr std::uint64_t kPositionsMagic = 0x31534f504d4556ULL;      // "VEMPOS1"
 
 std::string iso_now() {
@@ -70,8 +79,76 @@ struct Checkpoint {
   std::uint64_t steps = 0;
   vem::dem::ParticleState state;
   std::vector<vem::dem::SpringRecord> springs;
-  std::vector<CycleRecord> curve;
+  std::uint64_t curve_rows = 0;   // rows of curve.csv that belong to this checkpoint
+  std::uint64_t curve_bytes = 0;  // and its length then (header included)
 };
+
+std::string csv_header() {
+  std::string h;
+  for (std::size_t k = 0; k < csv_columns().size(); ++k) h += (k ? "," : "") + csv_columns()[k];
+  return h + "\n";
+}
+
+// A row of curve.csv back into a record (the inverse of csv_row; doubles are written with 17
+// significant digits, so they read back exactly).
+CycleRecord record_from_csv(const std::string& line, const std::string& file) {
+  std::vector<std::string> f;
+  std::size_t at = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', at);
+    f.push_back(line.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  if (f.size() != csv_columns().size())
+    throw InputError(file + ": a row with " + std::to_string(f.size()) + " fields, expected " +
+                     std::to_string(csv_columns().size()) + "; use --force to restart");
+  auto d = [&](std::size_t k) { return std::strtod(f[k].c_str(), nullptr); };
+  auto u = [&](std::size_t k) { return static_cast<std::uint64_t>(std::strtoull(f[k].c_str(), nullptr, 10)); };
+  CycleRecord r;
+  r.cycle = static_cast<int>(std::strtol(f[0].c_str(), nullptr, 10));
+  r.q = d(1);
+  r.cn = d(2);
+  r.phi_t_nominal = d(3);
+  r.phi_t_actual = d(4);
+  r.strain_energy = d(5);
+  r.strain_energy_dimless = d(6);
+  r.kinetic_energy = d(7);
+  r.unbalanced_force_ratio = d(8);
+  r.max_overlap_ratio = d(9);
+  r.contacts_ss = u(10);
+  r.contacts_sv = u(11);
+  r.contacts_vv = u(12);
+  r.mechanical_cn = d(13);
+  r.non_rattlers = u(14);
+  r.virial_pressure = d(15);
+  r.steps = u(16);
+  r.t0_spent = d(17);
+  r.cap_hit = f[18] == "1";
+  r.stop = f[19];
+  r.dt = d(20);
+  r.stiffness_flags = u(21);
+  r.wall_time = d(22);
+  return r;
+}
+
+// Appends `text` to `path` (created when absent) and flushes it to disk; returns the new length.
+std::uint64_t append_durably(const std::string& path, const std::string& text) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (fd < 0) throw std::runtime_error(path + ": cannot append: " + std::strerror(errno));
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t w = ::write(fd, text.data() + done, text.size() - done);
+    if (w < 0) {
+      const int e = errno;
+      ::close(fd);
+      throw std::runtime_error(path + ": write failed: " + std::strerror(e));
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) throw std::runtime_error(path + ": flush failed: " + std::strerror(errno));
+  return static_cast<std::uint64_t>(fs::file_size(path));
+}
 
 void save_checkpoint(const std::string& path, const Checkpoint& c) {
   BinaryWriter w;
@@ -90,15 +167,17 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   w.array(c.state.species);
   w.array(c.state.angular_velocity);
   w.array(c.springs);
-  nlohmann::json rows = nlohmann::json::array();
-  for (const auto& r : c.curve) rows.push_back(to_json(r));
-  w.text(rows.dump());
+  w.u64(c.curve_rows);
+  w.u64(c.curve_bytes);
   write_file_atomic(path, w.bytes());
 }
 
 Checkpoint load_checkpoint(const std::string& path) {
   BinaryReader r(read_file_bytes(path), path);
-  if (r.u64() != kCheckpointMagic) throw InputError(path + ": not a vem checkpoint");
+  const std::uint64_t magic = r.u64();
+  if (magic == kCheckpointMagicV1)
+    throw InputError(path + ": a checkpoint of an older engine (format 1); use --force to restart");
+  if (magic != kCheckpointMagic) throw InputError(path + ": not a vem checkpoint");
   Checkpoint c;
   c.scene_hash = r.text();
   c.cycle = static_cast<int>(r.u64());
@@ -114,7 +193,8 @@ Checkpoint load_checkpoint(const std::string& path) {
   c.state.species = r.array<std::uint8_t>();
   c.state.angular_velocity = r.array<Vec3>();
   c.springs = r.array<vem::dem::SpringRecord>();
-  for (const auto& j : nlohmann::json::parse(r.text())) c.curve.push_back(record_from_json(j));
+  c.curve_rows = r.u64();
+  c.curve_bytes = r.u64();
   return c;
 }
 
@@ -124,6 +204,11 @@ class Runner {
       : s_(scene), opt_(opt), dir_(opt.dir), r_s_(scene.structural.radius), t0_(scene.t0()),
         n_(static_cast<double>(scene.voids.count) / static_cast<double>(scene.structural.count)),
         start_(std::chrono::steady_clock::now()) {}
+  ~Runner() {
+    if (lock_fd_ >= 0) ::close(lock_fd_);
+  }
+  Runner(const Runner&) = delete;
+  Runner& operator=(const Runner&) = delete;
 
   RunResult run() {
     prepare_folder();
@@ -148,8 +233,23 @@ class Runner {
     fs::create_directories(dir_ / "snapshots", ec);
     if (ec) throw InputError(opt_.dir + ": cannot create the run folder: " + ec.message());
     if (::access(dir_.c_str(), W_OK) != 0) throw InputError(opt_.dir + ": the run folder is not writable");
-    const bool finished = fs::exists(path("curve.csv")) && fs::exists(path("run.json")) &&
-                          !fs::exists(path("checkpoint.bin"));
+    // One run per folder: a second process (a study rerun while an orphaned case still runs, a
+    // resume typed twice) would interleave its writes with the first's. The lock goes with the
+    // process, also when it is killed.
+    lock_fd_ = ::open(path(".lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (lock_fd_ < 0 || ::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0)
+      throw InputError(opt_.dir + ": in use by another vem run (it holds " + path(".lock") +
+                       "); wait for it to end or stop it");
+    // Finished: run.json says so (written last, atomically) and no checkpoint is left.
+    bool finished = false;
+    if (fs::exists(path("run.json")) && !fs::exists(path("checkpoint.bin"))) {
+      try {
+        std::ifstream in(path("run.json"));
+        finished = nlohmann::json::parse(in).value("status", "") == "finished";
+      } catch (const std::exception&) {
+        finished = false;
+      }
+    }
     if (!opt_.force) {
       if (finished && !opt_.resume)
         throw InputError(opt_.dir + ": holds a finished run; use --force to run again into it");
@@ -183,6 +283,11 @@ class Runner {
   }
 
   void start_fresh() {
+    // A run killed before its first checkpoint may have left a partial curve: start it anew.
+    std::error_code ec;
+    fs::remove(path("curve.csv"), ec);
+    fs::remove(path("curve.json"), ec);
+    csv_rows_written_ = 0;
     vem::dem::Random rng(s_.seed);
     const auto cfg = engine_config(s_);
     const int m = s_.growth.steps;
@@ -207,7 +312,11 @@ class Runner {
     RelaxationOutcome growth_total, last;
     for (int k = 1; k <= m; ++k) {
       system_->set_species_radius(kStructural, r0 * (k + 1));
-      last = relax(*system_, s_.growth.relaxation, t0_, r_s_, s_.structural.material.k_n);
+      try {
+        last = relax(*system_, s_.growth.relaxation, t0_, r_s_, s_.structural.material.k_n);
+      } catch (const vem::dem::NumericalBlowUp& e) {
+        fail("in growth step " + std::to_string(k) + ": " + e.what() + blowup_hint());
+      }
       growth_total.steps += last.steps;
       growth_total.t0_spent += last.t0_spent;
       growth_total.cap_hit = growth_total.cap_hit || last.cap_hit;
@@ -265,7 +374,23 @@ class Runner {
     system_ = std::make_unique<vem::dem::System>(engine_config(s_), std::move(st));
     system_->restore_clock(c.time, c.steps, c.kinetic_energy);
     system_->import_springs(c.springs);
-    curve_ = c.curve;
+    // The curve up to the checkpoint: the first curve_rows rows of curve.csv (what was appended
+    // after it is dropped and recomputed identically).
+    {
+      const std::string csv = path("curve.csv");
+      if (!fs::exists(csv) || fs::file_size(csv) < c.curve_bytes)
+        throw InputError(csv + ": shorter than the checkpoint expects; use --force to restart");
+      fs::resize_file(csv, c.curve_bytes);
+      std::ifstream in(csv);
+      std::string line;
+      if (!std::getline(in, line) || line + "\n" != csv_header())
+        throw InputError(csv + ": not the curve this engine writes (header differs); use --force to restart");
+      while (std::getline(in, line)) curve_.push_back(record_from_csv(line, csv));
+      if (curve_.size() != c.curve_rows || curve_.empty() || curve_.back().cycle != c.cycle)
+        throw InputError(csv + ": holds " + std::to_string(curve_.size()) + " rows, the checkpoint expects " +
+                         std::to_string(c.curve_rows) + "; use --force to restart");
+      csv_rows_written_ = curve_.size();
+    }
     cycle_ = c.cycle;
     energy_passed_at_ = c.energy_passed_at;
     wall_offset_ = c.wall_time;
@@ -398,7 +523,20 @@ class Runner {
     log("snapshot " + name + " written");
   }
 
+  // A write that fails (a full disk) stops the run as a refusal: the previous checkpoint is intact
+  // (checkpoint.bin is replaced atomically, curve.csv is cut back to it on resume).
   void checkpoint() {
+    try {
+      write_checkpoint();
+    } catch (const RunFailure&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw RunFailure(std::string(e.what()) + " (disk full?); the last complete checkpoint is kept: free space, then "
+                       "vem run --resume " + opt_.dir);
+    }
+  }
+
+  void write_checkpoint() {
     Checkpoint c;
     c.scene_hash = scene_hash(s_);
     c.cycle = cycle_;
@@ -414,9 +552,22 @@ class Runner {
     c.state.species = system_->state().species;
     c.state.angular_velocity = system_->state().angular_velocity;
     c.springs = system_->export_springs();
-    c.curve = curve_;
+    // The new rows go to curve.csv first (durably), then the checkpoint that counts them.
+    std::string rows = csv_rows_written_ == 0 ? csv_header() : std::string();
+    for (std::size_t k = csv_rows_written_; k < curve_.size(); ++k) rows += csv_row(curve_[k]) + "\n";
+    c.curve_bytes = append_durably(path("curve.csv"), rows);
+    csv_rows_written_ = curve_.size();
+    c.curve_rows = curve_.size();
     save_checkpoint(path("checkpoint.bin"), c);
-    write_curve();
+  }
+
+  // What to change after a blow-up, in the scene's own keys.
+  std::string blowup_hint() const {
+    std::ostringstream m;
+    m << " (bound: /blowup_energy = " << s_.blowup_energy << " N k_nS r_S^2; dt " << system_->dt()
+      << " s from /time_step/safety = " << s_.dt_safety << " and /time_step/coordination_bound = "
+      << s_.coordination_bound << ")";
+    return m.str();
   }
 
   // On a refusal: keep the last good state where it can be inspected and the run resumed.
@@ -427,7 +578,8 @@ class Runner {
       write_run_json("failed: " + why);
     } catch (...) {
     }
-    throw RunFailure(why + " (curve so far and the state are in " + opt_.dir + "; the last checkpoint is kept)");
+    throw RunFailure(why + " (curve so far and the state are in " + opt_.dir +
+                     (fs::exists(path("checkpoint.bin")) ? "; the last checkpoint is kept)" : "; no checkpoint yet)"));
   }
 
   void expand() {
@@ -462,7 +614,7 @@ class Runner {
       try {
         out = relax(*system_, s_.expansion.relaxation, t0_, r_s_, s_.structural.material.k_n);
       } catch (const vem::dem::NumericalBlowUp& e) {
-        fail(std::string("at q = ") + format_q(q_of(next)) + ": " + e.what());
+        fail(std::string("at q = ") + format_q(q_of(next)) + ": " + e.what() + blowup_hint());
       }
       cycle_ = next;
       record(next, out.steps, out.t0_spent, out.cap_hit, out.stop, &out.summary);
@@ -470,10 +622,10 @@ class Runner {
     }
   }
 
+  // The whole curve, at the end of a run (finished or stopped); during the run curve.csv grows at
+  // each checkpoint and curve.json is not written.
   void write_curve() {
-    std::string csv;
-    for (std::size_t k = 0; k < csv_columns().size(); ++k) csv += (k ? "," : "") + csv_columns()[k];
-    csv += "\n";
+    std::string csv = csv_header();
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& r : curve_) {
       csv += csv_row(r) + "\n";
@@ -579,6 +731,8 @@ class Runner {
   double wall_offset_ = 0.0;
   std::unique_ptr<vem::dem::System> system_;
   std::vector<CycleRecord> curve_;
+  std::size_t csv_rows_written_ = 0;  // rows of curve_ already in curve.csv
+  int lock_fd_ = -1;                  // flock on DIR/.lock while this run owns the folder
   std::ofstream positions_;
   int cycle_ = 0;
   int energy_passed_at_ = -1;

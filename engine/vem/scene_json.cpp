@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -165,9 +166,15 @@ ParsedScene parse_scene(const nlohmann::json& document, const std::string& file)
                      "found neither: the run would do nothing");
   {
     // Minimum image, checked now so that no run starts that must stop later: the largest radius
-    // ever reached is max(r_S, q_max r_S), and it must satisfy 2 r + skin < l/2.
+    // ever reached is max(r_S, q_last r_S), q_last the first q = start_q + k increment_q at or past
+    // q_max (the last increment may overshoot q_max), and it must satisfy 2 r + skin < l/2.
     const double l = s.box_edge();
-    const double r_max = s.structural.radius * (s.voids.count > 0 ? std::max(1.0, s.expansion.q_max) : 1.0);
+    double q_last = s.expansion.q_max;
+    if (s.voids.count > 0) {
+      const double k = std::ceil((s.expansion.q_max - 1e-12 - s.voids.start_q) / s.increment());
+      q_last = std::max(q_last, s.voids.start_q + std::max(0.0, k) * s.increment());
+    }
+    const double r_max = s.structural.radius * (s.voids.count > 0 ? std::max(1.0, q_last) : 1.0);
     const double reach = 2 * r_max + s.skin * s.structural.radius;
     if (reach >= l / 2) {
       std::ostringstream m;
@@ -175,7 +182,8 @@ ParsedScene parse_scene(const nlohmann::json& document, const std::string& file)
         << " r_S (Eq. 6) is too small for minimum image: 2 r_max + skin = " << reach / s.structural.radius
         << " r_S must stay below l/2 = " << l / 2 / s.structural.radius
         << " r_S (r_max = " << r_max / s.structural.radius
-        << " r_S from /expansion/q_max); use more structural particles or a smaller q_max";
+        << " r_S from /expansion/q_max and the last /expansion/increment_q); use more structural particles or a "
+           "smaller q_max";
       throw InputError(m.str());
     }
   }
@@ -183,13 +191,18 @@ ParsedScene parse_scene(const nlohmann::json& document, const std::string& file)
 }
 
 ParsedScene load_scene(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a scene file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the scene file");
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(in, nullptr, true, /*ignore_comments=*/false);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for numbers beyond a double (1e400)
     throw InputError(path + ": malformed JSON: " + e.what());
+  } catch (const std::ios_base::failure& e) {
+    throw InputError(path + ": cannot read the scene file: " + e.what());
   }
   return parse_scene(doc, path);
 }

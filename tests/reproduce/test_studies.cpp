@@ -69,6 +69,14 @@ TEST(Studies, ErrorsNameTheFilePresetAndCase) {
   EXPECT_NE(e.find("/derive: expected one of"), std::string::npos) << e;
   e = error_of(R"({"caption": "no figure", "presets": {"ci": {}}})");
   EXPECT_NE(e.find("/figure: expected the figure's name"), std::string::npos) << e;
+  e = error_of(R"({"figure": "f", "presets": {"ci": {"seeds": [1e400]}}})");
+  EXPECT_NE(e.find("bad_study.json: malformed JSON"), std::string::npos) << e;
+  try {
+    load_study(::testing::TempDir());
+    ADD_FAILURE() << "a folder was read as a study";
+  } catch (const vem::protocol::InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("is a folder, not a study file"), std::string::npos) << err.what();
+  }
   e = error_of(R"({"figure": "f"})");
   EXPECT_NE(e.find("/presets: expected presets with cases, or \"uses\""), std::string::npos) << e;
 }

@@ -1,5 +1,6 @@
 #include "study.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -41,13 +42,18 @@ std::string describe_overrides(const nlohmann::json& overrides) {
 }
 
 StudySpec load_study(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a study file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the study file");
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for numbers beyond a double (1e400)
     throw InputError(path + ": malformed JSON: " + e.what());
+  } catch (const std::ios_base::failure& e) {
+    throw InputError(path + ": cannot read the study file: " + e.what());
   }
   StudySpec s;
   s.file = path;
