@@ -29,6 +29,15 @@ class Random {
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
+  // Uniform integer in [0, n), n > 0, by rejection (no modulo bias).
+  std::uint64_t below(std::uint64_t n) {
+    const std::uint64_t limit = UINT64_MAX - UINT64_MAX % n;  // largest multiple of n
+    std::uint64_t r;
+    do r = next();
+    while (r >= limit);
+    return r % n;
+  }
+
   const std::uint64_t* state() const { return s_; }
   void set_state(const std::uint64_t s[4]) {
     for (int i = 0; i < 4; ++i) s_[i] = s[i];

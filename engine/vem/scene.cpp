@@ -18,4 +18,19 @@ double Scene::t0() const {
   return std::sqrt(m_s / structural.material.k_n);
 }
 
+vem::dem::EngineConfig engine_config(const Scene& s) {
+  vem::dem::EngineConfig c;
+  const auto& ms = s.structural.material;
+  const auto& mv = s.voids.material;
+  c.species = {{"S", ms.density, ms.k_n, ms.k_s, ms.mu}, {"V", mv.density, mv.k_n, mv.k_s, mv.mu}};
+  c.box = vem::dem::PeriodicBox::cube(s.box_edge());
+  c.skin = s.skin * s.structural.radius;
+  c.damping = {s.damping, s.damping_coefficient, s.t0()};
+  c.inertia = {s.inertia, s.inertia_floor_q * s.structural.radius, 0};
+  c.time_step = {s.dt_safety, s.coordination_bound};
+  const double n_total = static_cast<double>(s.structural.count + s.voids.count);
+  c.max_kinetic_energy = s.blowup_energy * n_total * ms.k_n * s.structural.radius * s.structural.radius;
+  return c;
+}
+
 }  // namespace vem::protocol

@@ -8,6 +8,7 @@
 
 #include "dem/inertia.hpp"
 #include "dem/stepper.hpp"
+#include "dem/system.hpp"
 
 namespace vem::protocol {
 
@@ -97,5 +98,8 @@ struct Scene {
   double increment() const { return expansion.increment_q > 0 ? expansion.increment_q : voids.start_q; }
   double t0() const;                     // s, sqrt(m_S / k_nS) with m_S at r_S
 };
+
+// The engine configuration of a scene: species 0 structural, 1 voids; every length in SI.
+vem::dem::EngineConfig engine_config(const Scene& scene);
 
 }  // namespace vem::protocol

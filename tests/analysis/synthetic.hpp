@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "curve.hpp"
-#include "rng.hpp"
+#include "dem/rng.hpp"
 
 namespace vem::analysis::testing {
 
@@ -64,7 +64,7 @@ class Normal {
   }
 
  private:
-  Xoshiro256 rng_;
+  vem::dem::Random rng_;
   double spare_ = 0.0;
   bool have_ = false;
 };

@@ -24,7 +24,7 @@ TEST(Bootstrap, ResamplesAreDeterministicAndWhole) {
 }
 
 TEST(Bootstrap, XoshiroBelowIsUniform) {
-  Xoshiro256 r(1);
+  vem::dem::Random r(1);
   std::vector<int> count(5, 0);
   for (int i = 0; i < 50000; ++i) ++count[r.below(5)];
   for (int c : count) EXPECT_NEAR(c, 10000, 400);  // 4 sd

@@ -30,15 +30,7 @@ int main(int argc, char** argv) {
   const long steps = argc > 2 ? std::atol(argv[2]) : 2000;
   const double q = argc > 3 ? std::atof(argv[3]) : 1.0;
   const Scene s = parse_scene(nlohmann::json{{"structural", {{"count", ns}}}, {"voids", {{"count", ns / 2}}}}, "cost").scene;
-  vem::dem::EngineConfig c;
-  const auto& ms = s.structural.material;
-  const auto& mv = s.voids.material;
-  c.species = {{"S", ms.density, ms.k_n, ms.k_s, ms.mu}, {"V", mv.density, mv.k_n, mv.k_s, mv.mu}};
-  c.box = vem::dem::PeriodicBox::cube(s.box_edge());
-  c.skin = s.skin * s.structural.radius;
-  c.damping = {s.damping, s.damping_coefficient, s.t0()};
-  c.inertia = {s.inertia, s.inertia_floor_q * s.structural.radius, 0};
-  c.time_step = {s.dt_safety, s.coordination_bound};
+  vem::dem::EngineConfig c = engine_config(s);
   const double r_s = s.structural.radius;
   vem::dem::Random rng(1);
   std::vector<vem::dem::Vec3> centres;

@@ -44,15 +44,7 @@ TEST(MillionParticles, SetUpPlacementSystemAndFirstStepsInBoundedTimeAndMemory) 
   const long rss0 = rss_kb();
   const auto t0 = std::chrono::steady_clock::now();
 
-  vem::dem::EngineConfig c;
-  const auto& ms = s.structural.material;
-  const auto& mv = s.voids.material;
-  c.species = {{"S", ms.density, ms.k_n, ms.k_s, ms.mu}, {"V", mv.density, mv.k_n, mv.k_s, mv.mu}};
-  c.box = vem::dem::PeriodicBox::cube(s.box_edge());
-  c.skin = s.skin * s.structural.radius;
-  c.damping = {s.damping, s.damping_coefficient, s.t0()};
-  c.inertia = {s.inertia, s.inertia_floor_q * s.structural.radius, 0};
-  c.time_step = {s.dt_safety, s.coordination_bound};
+  vem::dem::EngineConfig c = engine_config(s);
   const double r_s = s.structural.radius, r0 = r_s / (s.growth.steps + 1);
 
   vem::dem::Random rng(s.seed);

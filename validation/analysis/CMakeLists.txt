@@ -18,4 +18,4 @@ add_library(vem_analysis STATIC
   sigmoid_fit.cpp
 )
 target_include_directories(vem_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vem_analysis PUBLIC GSL::gsl PRIVATE Eigen3::Eigen)
+target_link_libraries(vem_analysis PUBLIC GSL::gsl vem_dem PRIVATE Eigen3::Eigen)

@@ -6,12 +6,12 @@
 #include <gsl/gsl_cdf.h>
 
 #include "gsl_guard.hpp"
-#include "rng.hpp"
+#include "dem/rng.hpp"
 
 namespace vem::analysis {
 
 std::vector<Multiplicities> draw_resamples(std::size_t seeds, const BootstrapOptions& opt) {
-  Xoshiro256 rng(opt.seed);
+  vem::dem::Random rng(opt.seed);
   std::vector<Multiplicities> out(opt.resamples, Multiplicities(seeds, 0));
   for (auto& m : out)
     for (std::size_t k = 0; k < seeds; ++k) ++m[rng.below(seeds)];

@@ -18,15 +18,8 @@ vem::protocol::Scene bench_scene(const BenchScene& b) {
 }
 
 vem::dem::EngineConfig bench_config(const vem::protocol::Scene& s, vem::dem::DampingKind damping) {
-  vem::dem::EngineConfig c;
-  const auto& ms = s.structural.material;
-  const auto& mv = s.voids.material;
-  c.species = {{"S", ms.density, ms.k_n, ms.k_s, ms.mu}, {"V", mv.density, mv.k_n, mv.k_s, mv.mu}};
-  c.box = vem::dem::PeriodicBox::cube(s.box_edge());
-  c.skin = s.skin * s.structural.radius;
+  vem::dem::EngineConfig c = vem::protocol::engine_config(s);
   c.damping = {damping, damping == vem::dem::DampingKind::local ? 0.7 : 0.5, s.t0()};
-  c.inertia = {s.inertia, s.inertia_floor_q * s.structural.radius, 0};
-  c.time_step = {s.dt_safety, s.coordination_bound};
   return c;
 }
 

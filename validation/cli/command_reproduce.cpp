@@ -20,6 +20,7 @@
 #include "json_reader.hpp"
 #include "machine_info.hpp"
 #include "report.hpp"
+#include "self_binary.hpp"
 #include "validation_commands.hpp"
 
 namespace vem::cli {
@@ -41,13 +42,6 @@ struct ReproduceArgs {
   bool check = false;
 };
 
-std::string self_binary() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("cannot locate the vem binary (/proc/self/exe)");
-  buf[n] = 0;
-  return buf;
-}
 
 int run(const ReproduceArgs& a, const std::string& command_line) {
   try {

@@ -12,6 +12,7 @@
 #include "case_runner.hpp"
 #include "inflection_estimate.hpp"
 #include "json_reader.hpp"
+#include "self_binary.hpp"
 #include "validation_commands.hpp"
 
 namespace vem::cli {
@@ -25,13 +26,6 @@ struct StudyArgs {
   int jobs = 0;
 };
 
-std::string self_binary() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("cannot locate the vem binary (/proc/self/exe)");
-  buf[n] = 0;
-  return buf;
-}
 
 int run(const StudyArgs& a) {
   try {

@@ -68,10 +68,8 @@ struct Deck {
   std::uint64_t total_steps() const;
 };
 
-// The engine configuration `vem run` uses for a scene (the same construction as
-// engine/vem/protocol.cpp, which keeps it private): species S and V, cubic box (Eq. 6), skin,
-// damping, inertia rule, time-step rule.
-vem::dem::EngineConfig engine_config(const vem::protocol::Scene& scene);
+// The engine configuration of a scene is vem::protocol::engine_config (engine/vem/scene.hpp),
+// the one `vem run` uses.
 
 // The scene's placement: N_S structural spheres at r_S/(m+1) (and the voids at r_V0 when they are
 // inserted at the start), drawn with the engine's generator and placement code from `seed`.
