@@ -13,7 +13,8 @@ vem::protocol::Scene bench_scene(const BenchScene& b) {
   nlohmann::json j = {{"structural", {{"count", b.structural}, {"volume_fraction", b.phi_s}}},
                       {"voids", {{"count", b.voids}}},
                       {"expansion", {{"q_max", 1.5}}},
-                      {"seed", b.seed}, {"neighbor", {{"skin", 0.3}}}};
+                      {"seed", b.seed}};
+  if (b.skin > 0) j["neighbor"] = {{"skin", b.skin}};
   return vem::protocol::parse_scene(j, "bench").scene;
 }
 

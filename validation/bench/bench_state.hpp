@@ -14,6 +14,7 @@ struct BenchScene {
   std::int64_t voids = 4000;
   double phi_s = 0.4;
   std::uint64_t seed = 1;
+  double skin = 0.0;  // r_S; 0: the scene default
 };
 
 // The scene whose materials, inertia rule and skin every benchmark uses.

@@ -33,7 +33,8 @@ struct BenchArgs {
   int reps = 3;
   std::string out = "results/bench";
   std::vector<int> threads = {1, 2};
-  std::vector<int> ranks = {1, 2};  // LIGGGHTS; empty or no liggghts on PATH: engine only
+  std::vector<int> ranks = {1, 2};
+  double skin = 0.0;  // LIGGGHTS; empty or no liggghts on PATH: engine only
 };
 
 struct Sample {
@@ -52,7 +53,7 @@ double median(std::vector<double> v) {
 }
 
 int run(const BenchArgs& a, const std::string& command_line) {
-  const auto scene = vem::bench::bench_scene({a.structural, a.voids, 0.4, 1});
+  const auto scene = vem::bench::bench_scene({a.structural, a.voids, 0.4, 1, a.skin});
   std::cerr << "preparing states (N_S " << a.structural << ", N_V " << a.voids << ") ...\n";
   const std::map<std::string, vem::dem::ParticleState> states = {
       {"early q 0.1", vem::bench::prepare_state(scene, 0.1)},
@@ -159,6 +160,7 @@ Command register_bench(CLI::App& app, const std::string& command_line) {
   sub->add_option("--reps", args->reps, "Repetitions")->capture_default_str();
   sub->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
   sub->add_option("--threads", args->threads, "Thread counts to time")->delimiter(',');
+  sub->add_option("--skin", args->skin, "Verlet skin in r_S (default: the scene default)");
   sub->add_option("--ranks", args->ranks, "LIGGGHTS MPI ranks to time (empty: engine only)")->delimiter(',');
   return {sub, [args, command_line] { return run(*args, command_line); }};
 }
