@@ -1,5 +1,6 @@
 # engine/dem: the DEM core (depends on nothing above it).
 add_library(vem_dem STATIC
+  dem/fire.cpp
   dem/inertia.cpp
   dem/neighbor_list.cpp
   dem/observables.cpp

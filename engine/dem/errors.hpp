@@ -22,4 +22,7 @@ struct NumericalBlowUp : EngineError {
   using EngineError::EngineError;
 };
 
+// Throws NumericalBlowUp with the message every stepper gives (stepper.cpp).
+[[noreturn]] void throw_blow_up(double kinetic_energy, double bound);
+
 }  // namespace vem::dem

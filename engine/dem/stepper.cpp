@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "errors.hpp"
+#include "fire.hpp"
 #include "force_kernel.hpp"
 #include "integrator.hpp"
 
@@ -14,8 +15,18 @@ std::string to_string(DampingKind kind) {
     case DampingKind::none: return "none";
     case DampingKind::local: return "local";
     case DampingKind::viscous: return "viscous";
+    case DampingKind::fire: return "fire";
   }
   return "?";
+}
+
+void throw_blow_up(double kinetic_energy, double bound) {
+  std::ostringstream msg;
+  msg << "numerical blow-up: kinetic energy " << kinetic_energy << " J "
+      << (std::isfinite(kinetic_energy) ? "exceeds the bound " : "is not finite (bound ") << bound
+      << (std::isfinite(kinetic_energy) ? " J" : " J)")
+      << "; lower the time-step safety factor or check the stiffnesses";
+  throw NumericalBlowUp(msg.str());
 }
 
 namespace {
@@ -59,19 +70,16 @@ class StepperImpl final : public Stepper {
                  std::uint64_t& done) override {
     double ke = 0.0;
     done = 0;
+    elapsed_ = 0.0;
     for (std::uint64_t n = 0; n < steps; ++n, ++done) {
       if (stale_ || ctx.neighbors.needs_rebuild(ctx.state, ctx.box)) rebuild(ctx);
       if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
       else compute_forces(ctx, Shear{});
       ke = integrate(ctx, damping_, scratch_);
+      elapsed_ += ctx.dt;
       if (!(ke <= max_kinetic_energy)) {  // also catches NaN
         ++done;
-        std::ostringstream msg;
-        msg << "numerical blow-up: kinetic energy " << ke << " J "
-            << (std::isfinite(ke) ? "exceeds the bound " : "is not finite (bound ")
-            << max_kinetic_energy << (std::isfinite(ke) ? " J" : " J)")
-            << "; lower the time-step safety factor or check the stiffnesses";
-        throw NumericalBlowUp(msg.str());
+        throw_blow_up(ke, max_kinetic_energy);
       }
     }
     return ke;
@@ -124,6 +132,7 @@ std::unique_ptr<Stepper> with_damping(const DampingSpec& d) {
     case DampingKind::viscous:
       return std::make_unique<StepperImpl<Shear, ViscousDamping>>(
           ViscousDamping{2.0 * d.coefficient / d.t0});
+    case DampingKind::fire: break;  // make_stepper's own case
   }
   throw EngineError("unknown damping kind");
 }
@@ -133,6 +142,10 @@ std::unique_ptr<Stepper> with_damping(const DampingSpec& d) {
 std::unique_ptr<Stepper> make_stepper(bool frictional, const DampingSpec& damping) {
   if (damping.kind == DampingKind::viscous && !(damping.t0 > 0.0))
     throw EngineError("viscous damping needs t0 > 0");
+  if (damping.kind == DampingKind::fire) {
+    if (frictional) throw EngineError("FIRE relaxes frictionless scenes only (mu = 0 for every species)");
+    return make_fire_stepper(damping.fire);
+  }
   return frictional ? with_damping<IncrementalShear>(damping) : with_damping<NoShear>(damping);
 }
 

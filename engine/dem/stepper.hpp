@@ -7,6 +7,7 @@
 //
 // The Stepper interface is the type-erasure boundary: a scene picks one registered combination of
 // shear policy x damping policy once, and inside the loop everything is static dispatch.
+// FIRE (fire.hpp) is the other relaxation scheme: a minimiser, not a damping of the dynamics.
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -16,13 +17,27 @@
 
 namespace vem::dem {
 
-enum class DampingKind { none, local, viscous };
+enum class DampingKind { none, local, viscous, fire };
 std::string to_string(DampingKind kind);
+
+// FIRE's parameters (Bitzek et al., PRL 97, 170201, 2006; their recommended values), with the
+// time step bounded by dt_max times the engine's rule (inertia.hpp) instead of their 10 dt_MD:
+// the rule's dt is already near the stability limit of a dense packing, not an MD accuracy dt.
+struct FireParams {
+  int n_delay = 5;            // steps with F.v > 0 before dt may grow
+  double f_inc = 1.1;         // dt growth factor
+  double f_dec = 0.5;         // dt cut on F.v <= 0
+  double alpha_start = 0.1;   // velocity mixing after a restart
+  double f_alpha = 0.99;      // mixing decay
+  double dt_max = 2.0;        // in units of the rule's dt
+  double dt_min = 0.02;       // in units of the rule's dt
+};
 
 struct DampingSpec {
   DampingKind kind = DampingKind::local;
-  double coefficient = 0.7;  // local: d; viscous: zeta (dimensionless)
+  double coefficient = 0.7;  // local: d; viscous: zeta (dimensionless); unused by fire
   double t0 = 1.0;           // s, time unit of the viscous rate 2 zeta / t0
+  FireParams fire;
 };
 
 // One shear spring carried across a checkpoint: the force on i from its contact with j.
@@ -45,9 +60,15 @@ class Stepper {
   // Forces the next step to rebuild the neighbour list (radii or particles changed).
   void invalidate_neighbors() { stale_ = true; }
   bool neighbors_stale() const { return stale_; }
+  // The configuration changed (radii, masses, positions): a minimiser starts its search anew.
+  virtual void restart() {}
+  // Simulated time of the last advance() (s), also when it threw: steps x dt for a fixed step,
+  // the sum of FIRE's adaptive steps for FIRE.
+  double elapsed() const { return elapsed_; }
 
  protected:
   bool stale_ = true;
+  double elapsed_ = 0.0;
 };
 
 std::unique_ptr<Stepper> make_stepper(bool frictional, const DampingSpec& damping);

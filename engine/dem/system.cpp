@@ -47,6 +47,7 @@ void System::refresh_derived() {
   assign_masses(state_, config_.species, config_.inertia);
   dt_ = critical_time_step(state_, pairs_, config_.time_step);
   stepper_->invalidate_neighbors();
+  stepper_->restart();
 }
 
 void System::set_species_radius(std::uint8_t species, double radius) {
@@ -75,11 +76,11 @@ void System::advance(std::uint64_t steps) {
   } catch (...) {
     // The clock stays with the state: the steps taken, including the one that blew up, count.
     steps_ += done;
-    time_ += static_cast<double>(done) * dt_;
+    time_ += stepper_->elapsed();
     throw;
   }
   steps_ += steps;
-  time_ += static_cast<double>(steps) * dt_;
+  time_ += stepper_->elapsed();
 }
 
 void System::restore_clock(double time, std::uint64_t steps, double kinetic_energy) {

@@ -54,7 +54,7 @@ class System {
   const EngineConfig& config() const { return config_; }
   const std::vector<Species>& species() const { return config_.species; }
 
-  double dt() const { return dt_; }                      // s
+  double dt() const { return dt_; }                      // s, the rule's (FIRE adapts around it)
   double time() const { return time_; }                 // s
   std::uint64_t step_count() const { return steps_; }
   double kinetic_energy() const { return kinetic_energy_; }  // J, at the last step

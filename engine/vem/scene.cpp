@@ -25,7 +25,7 @@ vem::dem::EngineConfig engine_config(const Scene& s) {
   c.species = {{"S", ms.density, ms.k_n, ms.k_s, ms.mu}, {"V", mv.density, mv.k_n, mv.k_s, mv.mu}};
   c.box = vem::dem::PeriodicBox::cube(s.box_edge());
   c.skin = s.skin * s.structural.radius;
-  c.damping = {s.damping, s.damping_coefficient, s.t0()};
+  c.damping = {s.damping, s.damping_coefficient, s.t0(), s.fire};
   c.inertia = {s.inertia, s.inertia_floor_q * s.structural.radius, 0};
   c.time_step = {s.dt_safety, s.coordination_bound};
   const double n_total = static_cast<double>(s.structural.count + s.voids.count);

@@ -80,6 +80,7 @@ struct Scene {
   VoidSpec voids;
   vem::dem::DampingKind damping = vem::dem::DampingKind::local;  // paper
   double damping_coefficient = 0.7;  // local: d (paper); viscous: zeta (ours: 0.5 when omitted)
+  vem::dem::FireParams fire;         // kind "fire": Bitzek et al. 2006 (dem/stepper.hpp)
   vem::dem::InertiaKind inertia = vem::dem::InertiaKind::floor;  // ours
   double inertia_floor_q = 1.0;      // floor radius / r_S (ours)
   double dt_safety = 1.0;            // ours

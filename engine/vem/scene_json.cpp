@@ -93,14 +93,29 @@ ParsedScene parse_scene(const nlohmann::json& document, const std::string& file)
   }
   {
     JsonReader r = root.object("damping");
-    const std::string kind = r.choice("kind", "local", {"local", "viscous", "none"});
-    s.damping = kind == "local" ? vem::dem::DampingKind::local
+    const std::string kind = r.choice("kind", "local", {"local", "viscous", "none", "fire"});
+    s.damping = kind == "local"     ? vem::dem::DampingKind::local
                 : kind == "viscous" ? vem::dem::DampingKind::viscous
+                : kind == "fire"    ? vem::dem::DampingKind::fire
                                     : vem::dem::DampingKind::none;
-    const double fallback = s.damping == vem::dem::DampingKind::viscous ? 0.5 : 0.7;
-    s.damping_coefficient = r.number("coefficient", fallback, 0.0,
-                                     s.damping == vem::dem::DampingKind::local ? 1.0 : kInf, false,
-                                     s.damping == vem::dem::DampingKind::local);
+    if (s.damping == vem::dem::DampingKind::fire) {
+      // FIRE is a minimiser: no damping coefficient, its own parameters (dem/stepper.hpp).
+      const vem::dem::FireParams f{};
+      s.fire.n_delay = static_cast<int>(r.integer("n_delay", f.n_delay, 0, 1'000'000));
+      s.fire.f_inc = r.number("f_inc", f.f_inc, 1.0, 2.0);
+      s.fire.f_dec = r.number("f_dec", f.f_dec, 0.0, 1.0, true, true);
+      s.fire.alpha_start = r.number("alpha_start", f.alpha_start, 0.0, 1.0, false, true);
+      s.fire.f_alpha = r.number("f_alpha", f.f_alpha, 0.0, 1.0, true);
+      s.fire.dt_max = r.number("dt_max", f.dt_max, 1.0, 10.0);
+      s.fire.dt_min = r.number("dt_min", f.dt_min, 0.0, 1.0, true);
+      if (s.structural.material.mu > 0.0 || s.voids.material.mu > 0.0)
+        r.fail("kind", "\"fire\" with friction (mu > 0)", "a frictionless scene: FIRE has no rotation to steer");
+    } else {
+      const double fallback = s.damping == vem::dem::DampingKind::viscous ? 0.5 : 0.7;
+      s.damping_coefficient = r.number("coefficient", fallback, 0.0,
+                                       s.damping == vem::dem::DampingKind::local ? 1.0 : kInf, false,
+                                       s.damping == vem::dem::DampingKind::local);
+    }
     r.finish();
   }
   {
@@ -218,7 +233,13 @@ nlohmann::json scene_to_json(const Scene& s) {
   j["voids"]["count"] = s.voids.count;
   j["voids"]["start_q"] = s.voids.start_q;
   j["voids"]["insert"] = s.voids.insert == VoidInsertion::start ? "start" : "after_growth";
-  j["damping"] = {{"kind", vem::dem::to_string(s.damping)}, {"coefficient", s.damping_coefficient}};
+  if (s.damping == vem::dem::DampingKind::fire)
+    j["damping"] = {{"kind", "fire"},           {"n_delay", s.fire.n_delay},
+                    {"f_inc", s.fire.f_inc},     {"f_dec", s.fire.f_dec},
+                    {"alpha_start", s.fire.alpha_start}, {"f_alpha", s.fire.f_alpha},
+                    {"dt_max", s.fire.dt_max},   {"dt_min", s.fire.dt_min}};
+  else
+    j["damping"] = {{"kind", vem::dem::to_string(s.damping)}, {"coefficient", s.damping_coefficient}};
   j["inertia"] = {{"rule", vem::dem::to_string(s.inertia)}, {"floor_q", s.inertia_floor_q}};
   j["time_step"] = {{"safety", s.dt_safety}, {"coordination_bound", s.coordination_bound}};
   j["neighbor"] = {{"skin", s.skin}};

@@ -37,7 +37,7 @@ const std::vector<SameStateCase>& cases() {
 
 vem::dem::DampingSpec damping(DampingKind k) {
   const auto s = crosscheck_scene();
-  return {k, k == DampingKind::local ? 0.7 : 0.5, s.t0()};
+  return {k, k == DampingKind::local ? 0.7 : 0.5, s.t0(), {}};
 }
 
 void expect_agreement(DampingKind kind) {
@@ -151,7 +151,7 @@ TEST(SameState, LeapfrogStartVelocitySolvesTheHalfKick) {
   const std::vector<vem::dem::Vec3> v0 = {{0.3, -0.2, 0.0}, {0.0, 0.0, 0.0}}, f = {{-4e-6, 1e-6, 2e-6}, {1e-6, -3e-6, 0}};
   const std::vector<double> ims = {im, im};
   for (DampingKind k : {DampingKind::none, DampingKind::viscous, DampingKind::local}) {
-    const vem::dem::DampingSpec d{k, k == DampingKind::local ? 0.7 : 0.5, 4.9e-10};
+    const vem::dem::DampingSpec d{k, k == DampingKind::local ? 0.7 : 0.5, 4.9e-10, {}};
     const auto u = leapfrog_start_velocity(v0, f, ims, dt, d);
     auto accel = [&](double fc, double v) {
       const double sgn = v > 0 ? 1 : (v < 0 ? -1 : 0);

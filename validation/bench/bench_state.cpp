@@ -20,7 +20,7 @@ vem::protocol::Scene bench_scene(const BenchScene& b) {
 
 vem::dem::EngineConfig bench_config(const vem::protocol::Scene& s, vem::dem::DampingKind damping) {
   vem::dem::EngineConfig c = vem::protocol::engine_config(s);
-  c.damping = {damping, damping == vem::dem::DampingKind::local ? 0.7 : 0.5, s.t0()};
+  c.damping = {damping, damping == vem::dem::DampingKind::local ? 0.7 : 0.5, s.t0(), {}};
   return c;
 }
 

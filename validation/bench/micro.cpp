@@ -26,7 +26,7 @@ System make_system(std::size_t n, DampingKind damping = DampingKind::local) {
   cfg.species = {{"S", 1000.0, 1e3, 1e-2, 0.0}, {"V", 100.0, 1e2, 1e-2, 0.0}};
   cfg.box = PeriodicBox::cube(std::cbrt(volume));
   cfg.skin = 0.1;
-  cfg.damping = {damping, 0.7, 1.0};
+  cfg.damping = {damping, 0.7, 1.0, {}};
   cfg.inertia = {InertiaKind::floor, 1.0, 0};
   ParticleState s;
   Random rng(7);

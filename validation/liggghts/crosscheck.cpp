@@ -302,7 +302,7 @@ CrosscheckResult run_crosscheck(const Scene& scene, const CrosscheckOptions& o) 
       for (const auto& c : cases) {
         const std::string tag = c.name + "_" + vem::dem::to_string(kind);
         say(o, "  same state " + tag + " ...");
-        res.same_state.push_back(compare_same_state(scene, c, {kind, coefficient, scene.t0()}, o.deterministic_steps,
+        res.same_state.push_back(compare_same_state(scene, c, {kind, coefficient, scene.t0(), {}}, o.deterministic_steps,
                                                     (work / "same_state" / tag).string(), o.ranks));
       }
   }

@@ -126,6 +126,10 @@ Deck make_deck(const Scene& s, int max_cycles) {
     throw TranslationError(
         "friction (mu > 0) is not translated: the cross-check covers the paper's frictionless model "
         "(hooke/stiffness, tangential no_history, zero friction)");
+  if (s.damping == vem::dem::DampingKind::fire)
+    throw TranslationError(
+        "/damping/kind \"fire\" is not translated: LIGGGHTS' FIRE is a minimiser (min_style fire) "
+        "without the engine's per-cycle protocol; cross-check damped dynamics (local or viscous)");
   if (s.voids.insert == vem::protocol::VoidInsertion::after_growth && s.voids.count > 0)
     throw TranslationError(
         "/voids/insert \"after_growth\" is not translated: the voids would be placed into the "

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -75,6 +76,8 @@ double start_component(double v0, double f, double im, double dt, const vem::dem
       const double s = sgn(base);
       return base + s * dt * dmp.coefficient * std::abs(f) * im;
     }
+    case K::fire:
+      throw std::invalid_argument("FIRE has no LIGGGHTS counterpart in the same-state comparison");
   }
   return v0;
 }
