@@ -5,6 +5,7 @@ add_subdirectory(liggghts)
 add_subdirectory(studies)
 add_subdirectory(bench)
 add_subdirectory(reproduce)
+add_subdirectory(convergence)
 
 add_executable(vem
   cli/main.cpp
@@ -12,7 +13,8 @@ add_executable(vem
   cli/command_bench.cpp
   cli/command_reproduce.cpp
   cli/command_crosscheck.cpp
+  cli/command_error_vs_runtime.cpp
 )
 target_include_directories(vem PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/cli)
-target_link_libraries(vem PRIVATE vem_cli_engine vem_studies vem_bench vem_reproduce vem_liggghts)
+target_link_libraries(vem PRIVATE vem_cli_engine vem_studies vem_bench vem_reproduce vem_liggghts vem_convergence)
 set_target_properties(vem PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
       vem::cli::register_bench(app, command_line),
       vem::cli::register_reproduce(app, command_line),
       vem::cli::register_crosscheck(app, command_line),
+      vem::cli::register_error_vs_runtime(app, command_line),
   };
   try {
     app.parse(argc, argv);

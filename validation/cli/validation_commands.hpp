@@ -8,5 +8,6 @@ Command register_study(CLI::App& app, const std::string& command_line);
 Command register_bench(CLI::App& app, const std::string& command_line);
 Command register_reproduce(CLI::App& app, const std::string& command_line);
 Command register_crosscheck(CLI::App& app, const std::string& command_line);
+Command register_error_vs_runtime(CLI::App& app, const std::string& command_line);
 
 }  // namespace vem::cli

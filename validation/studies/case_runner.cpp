@@ -52,11 +52,14 @@ double run_wall(const std::string& dir) {
   }
 }
 
-// Rough cost of a case for scheduling the largest first: particles x cycles.
+// Rough cost of a case for scheduling the largest first and for the ETA: particles x cycles x
+// steps per cycle (a fixed relaxation's length, else a typical adaptive one of 50 t0) / safety.
 double cost(const Case& c) {
   const auto& s = c.scene;
+  const auto& r = s.expansion.relaxation;
+  const double length = r.mode == vem::protocol::RelaxationSpec::Mode::fixed ? r.length : std::min(50.0, r.cap);
   return static_cast<double>(s.structural.count + s.voids.count) *
-         ((s.expansion.q_max - s.voids.start_q) / s.increment());
+         ((s.expansion.q_max - s.voids.start_q) / s.increment()) * (10.0 + length) / s.dt_safety;
 }
 
 pid_t start(const Case& c, const std::string& dir, const RunnerOptions& o) {
