@@ -16,6 +16,7 @@
 
 #include "build_info.hpp"
 #include "case_runner.hpp"
+#include "crossengine.hpp"
 #include "figure.hpp"
 #include "json_reader.hpp"
 #include "machine_info.hpp"
@@ -40,6 +41,7 @@ struct ReproduceArgs {
   int jobs = 0;
   std::size_t resamples = 400;
   bool check = false;
+  std::string crossengine_work = "runs/crossengine";
 };
 
 
@@ -56,7 +58,8 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
     // Studies, in figure order; the selection plus what it uses.
     std::map<std::string, vem::studies::StudySpec> studies;
     for (const auto& e : fs::directory_iterator(a.studies))
-      if (e.path().extension() == ".json" && e.path().filename().string().rfind("fig", 0) == 0) {
+      if (e.path().extension() == ".json" && (e.path().filename().string().rfind("fig", 0) == 0 ||
+                                               e.path().filename() == "crossengine.json")) {
         auto s = vem::studies::load_study(e.path().string());
         studies[s.figure] = s;
       }
@@ -72,6 +75,7 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
     std::vector<vem::studies::Case> cases;
     for (const auto& fig : needed) {
       if (!studies.count(fig)) throw vem::protocol::InputError(fig + " is used but has no study file");
+      if (studies[fig].derive == "crossengine") continue;  // runs both engines itself, below
       for (auto& c : vem::studies::expand_cases(studies[fig], a.preset)) cases.push_back(c);
     }
     vem::studies::RunnerOptions o;
@@ -104,7 +108,14 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
     std::vector<vem::reproduce::FigureResult> figures;
     for (const auto& fig : selected) {
       std::cerr << "deriving " << fig << " ...\n";
-      figures.push_back(vem::reproduce::derive_figure(studies[fig], by_figure, published, dopt));
+      if (studies[fig].derive == "crossengine") {
+        vem::reproduce::CrossengineOptions co;
+        co.work_dir = a.crossengine_work;
+        figures.push_back(vem::reproduce::derive_crossengine(studies[fig], a.preset, published, co));
+        wall += figures.back().run_time;
+      } else {
+        figures.push_back(vem::reproduce::derive_figure(studies[fig], by_figure, published, dopt));
+      }
       const std::string note = vem::reproduce::write_figure(out, figures.back());
       if (!note.empty()) std::cerr << fig << ": " << note << "\n";
     }
@@ -121,6 +132,8 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
     p.preset = a.preset;
     p.wall_time = wall;
     p.runs_total = dirs.size();
+    for (const auto& f : figures)
+      if (f.derive == "crossengine") p.runs_total += f.runs;
     p.runs_cached = cached;
     p.failed_runs = failed_runs;
     vem::reproduce::write_report(out + "/REPORT.md", p, published, figures);
@@ -174,6 +187,7 @@ Command register_reproduce(CLI::App& app, const std::string& command_line) {
   sub->add_option("--published", args->published, "The published values")->capture_default_str();
   sub->add_option("-J,--jobs", args->jobs, "Cases at once (default: the number of cores)");
   sub->add_option("--resamples", args->resamples, "Bootstrap resamples over seeds")->capture_default_str();
+  sub->add_option("--crossengine-work", args->crossengine_work, "Folder for the cross-engine runs (LIGGGHTS decks, logs)")->capture_default_str();
   sub->add_flag("--check", args->check, "Exit 4 when a published law breaks or a value drifts from the reference");
   return {sub, [args, command_line] { return run(*args, command_line); }};
 }

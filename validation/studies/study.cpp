@@ -63,7 +63,7 @@ StudySpec load_study(const std::string& path) {
   s.caption = r.text("caption", "");
   s.derive = r.choice("derive", "cn_curve",
                       {"cn_curve", "inflection_vs_n", "cn_i_vs_q_i", "inflection_vs_phi_s", "beta",
-                       "cn_curves_vs_kn", "q_i_vs_kn", "slope_vs_kn"});
+                       "cn_curves_vs_kn", "q_i_vs_kn", "slope_vs_kn", "crossengine"});
   if (const nlohmann::json* uses = r.raw("uses")) {
     if (!uses->is_array()) r.fail("uses", vem::protocol::describe(*uses), "an array of figure names");
     for (std::size_t i = 0; i < uses->size(); ++i) {
