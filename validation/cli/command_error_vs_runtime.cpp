@@ -33,6 +33,7 @@ struct ErrorArgs {
   std::string out;  // default results/error-vs-runtime (full) or results/error-vs-runtime-<preset>
   int jobs = 0;
   std::size_t resamples = 400;
+  bool cached_only = false;
 };
 
 int run(const ErrorArgs& a, const std::string& command_line) {
@@ -53,7 +54,12 @@ int run(const ErrorArgs& a, const std::string& command_line) {
     o.engine_id = build_engine_id();
     o.keep_going = true;  // a setting that cannot run is itself a result (reported, not fatal)
     o.log = [](const std::string& m) { std::cerr << m << "\n"; };
-    const auto results = vem::studies::run_cases(cases, o);
+    std::vector<vem::studies::CaseResult> results;
+    if (a.cached_only) {
+      for (const auto& c : cases) results.push_back(vem::studies::cached_result(c, o));
+    } else {
+      results = vem::studies::run_cases(cases, o);
+    }
     const auto bases = cv::analyse(study, a.preset, settings, results, a.resamples);
 
     cv::ReportProvenance p;
@@ -109,6 +115,7 @@ Command register_error_vs_runtime(CLI::App& app, const std::string& command_line
   sub->add_option("-o,--out", args->out, "Output folder (default results/error-vs-runtime for full, results/error-vs-runtime-<preset> otherwise)");
   sub->add_option("-J,--jobs", args->jobs, "Cases at once (default: the number of cores)");
   sub->add_option("--resamples", args->resamples, "Bootstrap resamples over seeds")->capture_default_str();
+  sub->add_flag("--cached-only", args->cached_only, "Run nothing: report what the cache holds (the rest as not run yet)");
   return {sub, [args, command_line] { return run(*args, command_line); }};
 }
 

@@ -115,6 +115,23 @@ std::string progress(std::size_t done, std::size_t total) {
 
 }  // namespace
 
+bool case_finished(const Case& c, const RunnerOptions& o) { return finished(case_dir(c, o)); }
+
+CaseResult cached_result(const Case& c, const RunnerOptions& o) {
+  CaseResult r;
+  r.c = c;
+  r.dir = case_dir(c, o);
+  r.cached = true;
+  if (finished(r.dir)) {
+    r.wall_time = run_wall(r.dir);
+    r.curve = read_curve_json(r.dir + "/curve.json");
+  } else {
+    r.failed = true;
+    r.failure = "not run yet";
+  }
+  return r;
+}
+
 std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOptions& o) {
   auto log = [&](const std::string& m) {
     if (o.log) o.log(m);

@@ -38,6 +38,11 @@ struct CaseResult {
 std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOptions& options);
 
 std::string case_dir(const Case& c, const RunnerOptions& options);
+// True when the case's folder holds a finished run (its result can be read without running).
+bool case_finished(const Case& c, const RunnerOptions& options);
+// The finished run of a case (curve, wall time) without running anything; failed = true with
+// failure "not run yet" when the case has no finished run.
+CaseResult cached_result(const Case& c, const RunnerOptions& options);
 std::vector<vem::protocol::CycleRecord> read_curve_json(const std::string& path);
 
 }  // namespace vem::studies
