@@ -150,6 +150,18 @@ TEST(ErrorTable, InterceptFitReturnsKnownLimits) {
   // Scatter beyond the stated uncertainties inflates u(a).
   y[1] += 0.5;
   EXPECT_GT(fit_intercept(t, y, u).u, 10 * a.u);
+  // chi^2 per degree of freedom: 0 for exact data; large when the approach is not a + b t
+  // (values still growing like log x, as a relaxation that has not converged).
+  double chi = -1;
+  fit_intercept(t, std::vector<double>{2.3, 2.03, 2.003, 2.0003}, u, &chi);
+  EXPECT_LT(chi, 1e-6);
+  std::vector<double> x = {300, 1000, 3000, 10000}, tx, ylog;
+  for (double v : x) {
+    tx.push_back(1.0 / v);
+    ylog.push_back(0.5 + 0.012 * std::log(v));
+  }
+  fit_intercept(tx, ylog, std::vector<double>(4, 0.001), &chi);
+  EXPECT_GT(chi, kMaxChi2Dof);
   // Too few points: nothing.
   EXPECT_FALSE(std::isfinite(fit_intercept({1.0}, {1.0}, {0.1}).value));
 }

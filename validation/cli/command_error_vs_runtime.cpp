@@ -16,7 +16,7 @@
 #include "error_report.hpp"
 #include "json_reader.hpp"
 #include "machine_info.hpp"
-#include "self_binary.hpp"
+#include "cli_support.hpp"
 #include "validation_commands.hpp"
 
 namespace vem::cli {
@@ -37,7 +37,7 @@ struct ErrorArgs {
 };
 
 int run(const ErrorArgs& a, const std::string& command_line) {
-  try {
+  return guarded([&] {
     namespace cv = vem::convergence;
     const auto study = cv::load_sweep_study(a.study);
     const auto settings = cv::expand(study, a.preset, a.only);
@@ -47,13 +47,8 @@ int run(const ErrorArgs& a, const std::string& command_line) {
                             : a.preset == "full" ? std::string("results/error-vs-runtime")
                                                  : "results/error-vs-runtime-" + a.preset;
     fs::create_directories(out);  // fails now, before any run, when the folder cannot be made
-    vem::studies::RunnerOptions o;
-    o.cache_dir = a.cache;
-    o.jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    o.vem_binary = self_binary();
-    o.engine_id = build_engine_id();
-    o.keep_going = true;  // a setting that cannot run is itself a result (reported, not fatal)
-    o.log = [](const std::string& m) { std::cerr << m << "\n"; };
+    // A setting that cannot run is itself a result (reported, not fatal).
+    const auto o = runner_options(a.cache, a.jobs, true);
     std::vector<vem::studies::CaseResult> results;
     if (a.cached_only) {
       for (const auto& c : cases) results.push_back(vem::studies::cached_result(c, o));
@@ -68,10 +63,7 @@ int run(const ErrorArgs& a, const std::string& command_line) {
     p.engine_id = build_engine_id();
     p.compiler = build_compiler();
     p.machine = vem::protocol::machine_description();
-    const std::time_t now = std::time(nullptr);
-    char date[32];
-    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-    p.date = date;
+    p.date = utc_minute();
     p.preset = a.preset;
     p.study_file = a.study;
     p.note = study.presets.at(a.preset).note;
@@ -94,13 +86,7 @@ int run(const ErrorArgs& a, const std::string& command_line) {
     for (const auto& n : notes) std::printf("note: %s\n", n.c_str());
     std::printf("written %s/REPORT.md, table.csv, values.json and the plots\n", out.c_str());
     return 0;
-  } catch (const vem::protocol::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace

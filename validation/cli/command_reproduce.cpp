@@ -21,7 +21,7 @@
 #include "json_reader.hpp"
 #include "machine_info.hpp"
 #include "report.hpp"
-#include "self_binary.hpp"
+#include "cli_support.hpp"
 #include "validation_commands.hpp"
 
 namespace vem::cli {
@@ -46,7 +46,7 @@ struct ReproduceArgs {
 
 
 int run(const ReproduceArgs& a, const std::string& command_line) {
-  try {
+  return guarded([&] {
     const std::string out = a.out.empty() ? "results/" + a.preset : a.out;
     const std::string reference_path = a.reference.empty() ? out + "/values.json" : a.reference;
     nlohmann::json reference;
@@ -78,13 +78,8 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
       if (studies[fig].derive == "crossengine") continue;  // runs both engines itself, below
       for (auto& c : vem::studies::expand_cases(studies[fig], a.preset)) cases.push_back(c);
     }
-    vem::studies::RunnerOptions o;
-    o.cache_dir = a.cache;
-    o.jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    o.vem_binary = self_binary();
-    o.engine_id = build_engine_id();
-    o.log = [](const std::string& m) { std::cerr << m << "\n"; };
-    o.keep_going = true;  // a failed case is a result: reported, and the figures use the rest
+    // A failed case is a result: reported, and the figures use the rest.
+    const auto o = runner_options(a.cache, a.jobs, true);
     const auto results = vem::studies::run_cases(cases, o);
     vem::reproduce::ResultsByFigure by_figure;
     std::size_t cached = 0;
@@ -125,10 +120,7 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
     p.engine_id = build_engine_id();
     p.compiler = build_compiler();
     p.machine = vem::protocol::machine_description();
-    const std::time_t now = std::time(nullptr);
-    char date[32];
-    std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-    p.date = date;
+    p.date = utc_minute();
     p.preset = a.preset;
     p.wall_time = wall;
     p.runs_total = dirs.size();
@@ -164,13 +156,7 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
       std::printf("check passed: every law holds, no value drifted beyond 3 combined sigma from %s\n", reference_path.c_str());
     }
     return 0;
-  } catch (const vem::protocol::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include "case_runner.hpp"
 #include "inflection_estimate.hpp"
 #include "json_reader.hpp"
-#include "self_binary.hpp"
+#include "cli_support.hpp"
 #include "validation_commands.hpp"
 
 namespace vem::cli {
@@ -28,19 +28,14 @@ struct StudyArgs {
 
 
 int run(const StudyArgs& a) {
-  try {
+  return guarded([&] {
     const auto study = vem::studies::load_study(a.study);
     const auto cases = vem::studies::expand_cases(study, a.preset);
     if (cases.empty()) {
       std::printf("%s reuses the runs of other figures; nothing to run on its own\n", study.figure.c_str());
       return 0;
     }
-    vem::studies::RunnerOptions o;
-    o.cache_dir = a.cache;
-    o.jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    o.vem_binary = self_binary();
-    o.engine_id = build_engine_id();
-    o.log = [](const std::string& m) { std::cerr << m << "\n"; };
+    const auto o = runner_options(a.cache, a.jobs, false);
     const auto results = vem::studies::run_cases(cases, o);
     std::printf("%s (%s preset): %s\n", study.figure.c_str(), a.preset.c_str(), study.caption.c_str());
     for (const auto& r : results) {
@@ -61,13 +56,7 @@ int run(const StudyArgs& a) {
         std::printf("  %-48s no inflection found (%zu rows)\n", r.c.label.c_str(), r.curve.size());
     }
     return 0;
-  } catch (const vem::protocol::InputError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return 1;
-  }
+  });
 }
 
 }  // namespace

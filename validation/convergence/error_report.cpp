@@ -8,18 +8,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "format.hpp"
+
 namespace vem::convergence {
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string g(double x, int digits = 4) {
-  if (!std::isfinite(x)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, x);
-  return b;
-}
+std::string g(double x, int digits = 4) { return vem::studies::format_g(x, digits); }
 
 std::string pm(const Value& v, int digits = 4) {
   if (!std::isfinite(v.value)) return "-";
@@ -95,6 +92,8 @@ nlohmann::json values_json(const ReportProvenance& p, const std::vector<BaseResu
         for (std::size_t k = 0; k < kQuantities; ++k) {
           x[kQuantityKeys[k]]["inverse"] = value_json(sw.extrapolation.limit_inverse[k]);
           x[kQuantityKeys[k]]["inverse_sqrt"] = value_json(sw.extrapolation.limit_inverse_sqrt[k]);
+          x[kQuantityKeys[k]]["chi2_dof_inverse"] = num(sw.extrapolation.chi2_dof_inverse[k]);
+          x[kQuantityKeys[k]]["chi2_dof_inverse_sqrt"] = num(sw.extrapolation.chi2_dof_inverse_sqrt[k]);
           x[kQuantityKeys[k]]["models_agree"] = sw.extrapolation.models_agree[k];
         }
       }
@@ -166,8 +165,10 @@ std::string report_markdown(const ReportProvenance& p, const std::vector<BaseRes
         const auto& e = sw.extrapolation;
         o << "- extrapolation to an infinite knob (" << e.model << "):";
         for (std::size_t k = 0; k < kQuantities; ++k)
-          o << (k ? ";" : "") << " " << kQuantityNames[k] << " " << pm(e.limit_inverse[k]) << " (1/x) vs "
-            << pm(e.limit_inverse_sqrt[k]) << " (1/sqrt x)" << (e.models_agree[k] ? "" : " - the models disagree: not extrapolable");
+          o << (k ? ";" : "") << " " << kQuantityNames[k] << " " << pm(e.limit_inverse[k]) << " (1/x, chi2/dof "
+            << g(e.chi2_dof_inverse[k], 2) << ") vs " << pm(e.limit_inverse_sqrt[k]) << " (1/sqrt x, chi2/dof "
+            << g(e.chi2_dof_inverse_sqrt[k], 2) << ")"
+            << (e.models_agree[k] ? "" : " - **not extrapolable** (a model does not fit, or the two disagree)");
         o << "\n";
       }
       o << "\n";

@@ -144,19 +144,27 @@ Extrapolation extrapolate(const std::vector<SettingResult>& settings) {
       y.push_back(p->q[k].value);
       u.push_back(p->q[k].u);
     }
-    e.limit_inverse[k] = fit_intercept(t1, y, u);
-    e.limit_inverse_sqrt[k] = fit_intercept(t2, y, u);
+    double chi_1 = kNaN, chi_2 = kNaN;
+    e.limit_inverse[k] = fit_intercept(t1, y, u, &chi_1);
+    e.limit_inverse_sqrt[k] = fit_intercept(t2, y, u, &chi_2);
+    e.chi2_dof_inverse[k] = chi_1;
+    e.chi2_dof_inverse_sqrt[k] = chi_2;
     const double d = std::abs(e.limit_inverse[k].value - e.limit_inverse_sqrt[k].value);
     const double uc = std::hypot(e.limit_inverse[k].u, e.limit_inverse_sqrt[k].u);
-    e.models_agree[k] = std::isfinite(d) && d <= 2.0 * uc;
+    // A limit needs both models to describe the data (chi^2 per degree of freedom below
+    // kMaxChi2Dof: the leading correction is all there is at these x) and to agree.
+    const bool fits = !(chi_1 > kMaxChi2Dof) && !(chi_2 > kMaxChi2Dof);
+    e.models_agree[k] = fits && std::isfinite(d) && d <= 2.0 * uc;
   }
   return e;
 }
 
 }  // namespace
 
-Value fit_intercept(const std::vector<double>& t, const std::vector<double>& y, const std::vector<double>& u) {
+Value fit_intercept(const std::vector<double>& t, const std::vector<double>& y, const std::vector<double>& u,
+                    double* chi2_dof) {
   const std::size_t n = t.size();
+  if (chi2_dof) *chi2_dof = kNaN;
   if (n < 2 || y.size() != n || u.size() != n) return {};
   bool weighted = true;
   for (double x : u)
@@ -182,6 +190,7 @@ Value fit_intercept(const std::vector<double>& t, const std::vector<double>& y, 
   // Scatter beyond the stated uncertainties (or no uncertainties): scale by the residuals.
   if (n > 2) {
     const double scale = chi2 / static_cast<double>(n - 2);
+    if (chi2_dof && weighted) *chi2_dof = scale;
     if (!weighted || scale > 1.0) var_a *= scale;
   } else if (!weighted) {
     var_a = kNaN;

@@ -44,7 +44,9 @@ struct Extrapolation {
   std::string model;                     // "a + b / x" and "a + b / sqrt(x)", fitted to the largest x
   std::size_t points = 0;
   std::array<Value, kQuantities> limit_inverse, limit_inverse_sqrt;
-  std::array<bool, kQuantities> models_agree{};  // the two limits within 2 combined sigma
+  std::array<double, kQuantities> chi2_dof_inverse{}, chi2_dof_inverse_sqrt{};
+  // Both models fit (chi^2/dof <= kMaxChi2Dof) and their limits are within 2 combined sigma.
+  std::array<bool, kQuantities> models_agree{};
 };
 
 struct SweepResult {
@@ -76,6 +78,12 @@ std::string find_knee(const std::vector<SettingResult>& settings, const std::arr
 
 // Weighted least squares of y = a + b t; returns a with its standard uncertainty (exposed for
 // tests). With u all NaN or zero the fit is unweighted and u(a) comes from the residuals.
-Value fit_intercept(const std::vector<double>& t, const std::vector<double>& y, const std::vector<double>& u);
+// chi2_dof (weighted fits with more than two points): chi^2 per degree of freedom.
+Value fit_intercept(const std::vector<double>& t, const std::vector<double>& y, const std::vector<double>& u,
+                    double* chi2_dof = nullptr);
+
+// Above this chi^2 per degree of freedom a two-parameter model does not describe the approach
+// (with 2 degrees of freedom, chi^2/dof > 3 has a probability of 5 % for a correct model).
+inline constexpr double kMaxChi2Dof = 3.0;
 
 }  // namespace vem::convergence

@@ -62,16 +62,7 @@ void value_settings(JsonReader& s, const nlohmann::json& common, Sweep& sw) {
 }  // namespace
 
 SweepStudy load_sweep_study(const std::string& path) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a study file");
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the study file");
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": malformed JSON: " + e.what());
-  }
+  const nlohmann::json doc = vem::studies::read_study_json(path);
   SweepStudy st;
   st.file = path;
   JsonReader r(doc, path, "");

@@ -9,17 +9,13 @@
 
 #include "analysis.hpp"
 #include "crosscheck.hpp"
+#include "format.hpp"
 
 namespace vem::reproduce {
 
 namespace {
 
-std::string g(double x, int digits = 4) {
-  if (!std::isfinite(x)) return "nan";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, x);
-  return b;
-}
+std::string g(double x, int digits = 4) { return vem::studies::format_g(x, digits); }
 
 // The inflection of one curve by the library's default estimator (P-spline; one seed: no
 // bootstrap), the same estimator the figures use.

@@ -8,18 +8,15 @@
 #include <map>
 #include <sstream>
 
+#include "format.hpp"
+
 namespace vem::reproduce {
 
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string g(double x, int digits = 4) {
-  if (!std::isfinite(x)) return "-";
-  char b[48];
-  std::snprintf(b, sizeof b, "%.*g", digits, x);
-  return b;
-}
+std::string g(double x, int digits = 4) { return vem::studies::format_g(x, digits); }
 
 std::string duration(double s) {
   char b[32];

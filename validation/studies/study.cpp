@@ -41,20 +41,23 @@ std::string describe_overrides(const nlohmann::json& overrides) {
   return s.empty() ? "base scene" : s;
 }
 
-StudySpec load_study(const std::string& path) {
+nlohmann::json read_study_json(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a study file");
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open the study file");
-  nlohmann::json doc;
   try {
-    doc = nlohmann::json::parse(in);
+    return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {
     // parse_error, and out_of_range for numbers beyond a double (1e400)
     throw InputError(path + ": malformed JSON: " + e.what());
   } catch (const std::ios_base::failure& e) {
     throw InputError(path + ": cannot read the study file: " + e.what());
   }
+}
+
+StudySpec load_study(const std::string& path) {
+  const nlohmann::json doc = read_study_json(path);
   StudySpec s;
   s.file = path;
   JsonReader r(doc, path, "");

@@ -42,6 +42,9 @@ struct Case {
   std::string scene_hash;
 };
 
+// A study file's JSON; InputError naming the file when it is a folder, unreadable or malformed.
+nlohmann::json read_study_json(const std::string& path);
+
 // Strict parse (unknown keys, wrong types are errors naming the file and the JSON pointer).
 StudySpec load_study(const std::string& path);
 
