@@ -15,12 +15,7 @@ using vem::protocol::JsonReader;
 
 namespace {
 
-nlohmann::json overrides(JsonReader& r, const std::string& key) {
-  const nlohmann::json* v = r.raw(key);
-  if (!v) return nlohmann::json::object();
-  if (!v->is_object()) r.fail(key, vem::protocol::describe(*v), "an object (scene overrides)");
-  return *v;
-}
+nlohmann::json overrides(JsonReader& r, const std::string& key) { return vem::studies::scene_overrides(r, key); }
 
 std::vector<std::uint64_t> seeds_of(JsonReader& r) {
   std::vector<std::uint64_t> out;

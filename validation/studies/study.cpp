@@ -12,16 +12,16 @@ namespace vem::studies {
 using vem::protocol::InputError;
 using vem::protocol::JsonReader;
 
-namespace {
-
-// A free-shaped object (scene overrides): checked to be an object here, key by key by the scene
-// parser once merged.
-nlohmann::json overrides(JsonReader& r, const std::string& key) {
+nlohmann::json scene_overrides(JsonReader& r, const std::string& key) {
   const nlohmann::json* v = r.raw(key);
   if (!v) return nlohmann::json::object();
   if (!v->is_object()) r.fail(key, vem::protocol::describe(*v), "an object (scene overrides)");
   return *v;
 }
+
+namespace {
+
+nlohmann::json overrides(JsonReader& r, const std::string& key) { return scene_overrides(r, key); }
 
 void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::string>& out) {
   for (auto it = j.begin(); it != j.end(); ++it) {

@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "json_reader.hpp"
 #include "scene.hpp"
 
 namespace vem::studies {
@@ -41,6 +42,10 @@ struct Case {
   vem::protocol::Scene scene;
   std::string scene_hash;
 };
+
+// A free-shaped object of scene overrides at `key` (empty when absent): checked to be an object
+// here, key by key by the scene parser once merged.
+nlohmann::json scene_overrides(vem::protocol::JsonReader& r, const std::string& key);
 
 // A study file's JSON; InputError naming the file when it is a folder, unreadable or malformed.
 nlohmann::json read_study_json(const std::string& path);
