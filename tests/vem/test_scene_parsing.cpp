@@ -76,7 +76,7 @@ TEST(SceneParsing, WrongTypesNameWhatWasFoundAndExpected) {
   EXPECT_EQ(error_of(R"({"record": {"positions": "yes"}})"),
             "s.json: /record/positions: expected true or false, found the string \"yes\"");
   EXPECT_EQ(error_of(R"({"damping": {"kind": "cundall"}})"),
-            "s.json: /damping/kind: expected one of \"local\", \"viscous\", \"none\", found the string \"cundall\"");
+            "s.json: /damping/kind: expected one of \"local\", \"viscous\", \"none\", \"fire\", found the string \"cundall\"");
   EXPECT_EQ(error_of(R"({"record": {"snapshots": {"q": [0.5, "x"]}}})"),
             "s.json: /record/snapshots/q/1: expected a number >= 0, found the string \"x\"");
   EXPECT_EQ(error_of(R"([1, 2])"), "s.json: /: expected an object, found an array [1,2]");
