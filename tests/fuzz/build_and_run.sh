@@ -27,7 +27,7 @@ fi
 
 bin="$work/fuzz_scene"
 sources=("$here/fuzz_scene.cpp" "$root/engine/vem/json_reader.cpp" "$root/engine/vem/scene.cpp"
-         "$root/engine/vem/scene_json.cpp" "$root/engine/dem/inertia.cpp" "$root/engine/dem/stepper.cpp"
+         "$root/engine/vem/scene_json.cpp" "$root/engine/dem/inertia.cpp" "$root/engine/dem/stepper.cpp" "$root/engine/dem/fire.cpp"
          "$root/engine/dem/neighbor_list.cpp")
 # Rebuild only when a source or header changed.
 stamp="$(cat "${sources[@]}" "$root"/engine/vem/*.hpp "$root"/engine/dem/*.hpp "$0" | sha1sum | cut -c1-16)"
