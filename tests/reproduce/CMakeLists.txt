@@ -1,5 +1,6 @@
 # Tests of validation/studies and validation/reproduce: study files, law checks, drift checks.
 add_executable(reproduce_tests
+  test_crossengine.cpp
   test_laws.cpp
   test_studies.cpp
 )
