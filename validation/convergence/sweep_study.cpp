@@ -15,16 +15,6 @@ using vem::protocol::JsonReader;
 
 namespace {
 
-nlohmann::json overrides(JsonReader& r, const std::string& key) { return vem::studies::scene_overrides(r, key); }
-
-std::vector<std::uint64_t> seeds_of(JsonReader& r) {
-  std::vector<std::uint64_t> out;
-  for (double seed : r.numbers("seeds", 0, 9.0e15)) {
-    if (seed != static_cast<double>(static_cast<std::uint64_t>(seed))) r.fail("seeds", std::to_string(seed), "integer seeds");
-    out.push_back(static_cast<std::uint64_t>(seed));
-  }
-  return out;
-}
 
 std::string label_of(double x) {
   char b[40];
@@ -64,7 +54,7 @@ SweepStudy load_sweep_study(const std::string& path) {
   st.name = r.text("study", "");
   if (st.name.empty()) r.fail("study", "nothing", "the study's name, e.g. \"error_vs_runtime\"");
   st.caption = r.text("caption", "");
-  st.scene = overrides(r, "scene");
+  st.scene = vem::studies::scene_overrides(r, "scene");
   {
     const nlohmann::json* bases = r.raw("bases");
     if (!bases || !bases->is_object() || bases->empty())
@@ -73,7 +63,7 @@ SweepStudy load_sweep_study(const std::string& path) {
     for (auto it = bases->begin(); it != bases->end(); ++it) {
       JsonReader b = br.object(it.key());
       st.base_captions[it.key()] = b.text("caption", "");
-      st.bases[it.key()] = overrides(b, "scene");
+      st.bases[it.key()] = vem::studies::scene_overrides(b, "scene");
       st.base_order.push_back(it.key());
       b.finish();
     }
@@ -86,8 +76,8 @@ SweepStudy load_sweep_study(const std::string& path) {
     JsonReader p = pr.object(it.key());
     Preset ps;
     ps.note = p.text("note", "");
-    ps.scene = overrides(p, "scene");
-    ps.seeds = seeds_of(p);
+    ps.scene = vem::studies::scene_overrides(p, "scene");
+    ps.seeds = vem::studies::read_seeds(p);
     if (ps.seeds.empty()) ps.seeds.push_back(1);
     const nlohmann::json* sweeps = p.raw("sweeps");
     if (!sweeps || !sweeps->is_array() || sweeps->empty())
@@ -114,8 +104,8 @@ SweepStudy load_sweep_study(const std::string& path) {
       } else {
         sw.bases = st.base_order;
       }
-      sw.seeds = seeds_of(s);
-      const nlohmann::json common = overrides(s, "with");
+      sw.seeds = vem::studies::read_seeds(s);
+      const nlohmann::json common = vem::studies::scene_overrides(s, "with");
       value_settings(s, common, sw);
       if (const nlohmann::json* extra = s.raw("extra")) {
         if (!extra->is_array()) s.fail("extra", vem::protocol::describe(*extra), "an array of {label, scene}");
@@ -126,7 +116,7 @@ SweepStudy load_sweep_study(const std::string& path) {
           set.label = e.text("label", "");
           if (set.label.empty()) e.fail("label", "nothing", "a label for the setting");
           if (e.has("x")) set.x = e.number("x", 0.0, -1e300, 1e300);
-          set.scene = overrides(e, "scene");
+          set.scene = vem::studies::scene_overrides(e, "scene");
           e.finish();
           sw.settings.push_back(std::move(set));
         }

@@ -19,9 +19,16 @@ nlohmann::json scene_overrides(JsonReader& r, const std::string& key) {
   return *v;
 }
 
-namespace {
+std::vector<std::uint64_t> read_seeds(JsonReader& r) {
+  std::vector<std::uint64_t> out;
+  for (double seed : r.numbers("seeds", 0, 9.0e15)) {
+    if (seed != static_cast<double>(static_cast<std::uint64_t>(seed))) r.fail("seeds", std::to_string(seed), "integer seeds");
+    out.push_back(static_cast<std::uint64_t>(seed));
+  }
+  return out;
+}
 
-nlohmann::json overrides(JsonReader& r, const std::string& key) { return scene_overrides(r, key); }
+namespace {
 
 void flatten(const nlohmann::json& j, const std::string& prefix, std::vector<std::string>& out) {
   for (auto it = j.begin(); it != j.end(); ++it) {
@@ -75,7 +82,7 @@ StudySpec load_study(const std::string& path) {
       s.uses.push_back((*uses)[i].get<std::string>());
     }
   }
-  s.scene = overrides(r, "scene");
+  s.scene = scene_overrides(r, "scene");
   if (const nlohmann::json* presets = r.raw("presets")) {
     if (!presets->is_object()) r.fail("presets", vem::protocol::describe(*presets), "an object of presets");
     JsonReader pr(*presets, path, "/presets");
@@ -83,7 +90,7 @@ StudySpec load_study(const std::string& path) {
       JsonReader p = pr.object(it.key());
       PresetSpec ps;
       ps.note = p.text("note", "");
-      ps.scene = overrides(p, "scene");
+      ps.scene = scene_overrides(p, "scene");
       if (const nlohmann::json* cases = p.raw("cases")) {
         if (!cases->is_array()) p.fail("cases", vem::protocol::describe(*cases), "an array of scene overrides");
         for (std::size_t k = 0; k < cases->size(); ++k) {
@@ -92,11 +99,7 @@ StudySpec load_study(const std::string& path) {
           ps.cases.push_back((*cases)[k]);
         }
       }
-      for (double seed : p.numbers("seeds", 0, 9.0e15)) {
-        if (seed != static_cast<double>(static_cast<std::uint64_t>(seed)))
-          p.fail("seeds", std::to_string(seed), "integer seeds");
-        ps.seeds.push_back(static_cast<std::uint64_t>(seed));
-      }
+      ps.seeds = read_seeds(p);
       p.finish();
       if (ps.cases.empty()) ps.cases.push_back(nlohmann::json::object());
       if (ps.seeds.empty()) ps.seeds.push_back(1);

@@ -47,6 +47,9 @@ struct Case {
 // here, key by key by the scene parser once merged.
 nlohmann::json scene_overrides(vem::protocol::JsonReader& r, const std::string& key);
 
+// The integer array at "seeds" (empty when absent); a fraction or a negative value is an error.
+std::vector<std::uint64_t> read_seeds(vem::protocol::JsonReader& r);
+
 // A study file's JSON; InputError naming the file when it is a folder, unreadable or malformed.
 nlohmann::json read_study_json(const std::string& path);
 
