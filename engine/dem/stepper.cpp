@@ -70,18 +70,18 @@ class StepperImpl final : public Stepper {
                  std::uint64_t& done) override {
     double ke = 0.0;
     done = 0;
-    elapsed_ = 0.0;
     for (std::uint64_t n = 0; n < steps; ++n, ++done) {
       if (stale_ || ctx.neighbors.needs_rebuild(ctx.state, ctx.box)) rebuild(ctx);
       if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
       else compute_forces(ctx, Shear{});
       ke = integrate(ctx, damping_, scratch_);
-      elapsed_ += ctx.dt;
       if (!(ke <= max_kinetic_energy)) {  // also catches NaN
         ++done;
+        elapsed_ = static_cast<double>(done) * ctx.dt;
         throw_blow_up(ke, max_kinetic_energy);
       }
     }
+    elapsed_ = static_cast<double>(steps) * ctx.dt;  // a fixed step: no sum in the loop
     return ke;
   }
 
