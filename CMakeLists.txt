@@ -15,6 +15,9 @@ option(VEM_NATIVE "Compile with -march=native (benchmarks only; results may diff
 option(VEM_BUILD_TESTS "Build the test suite" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No code reads errno after a math call; without this flag every sqrt carries a branch to the
+# library's error path. Results are unchanged (IEEE sqrt either way).
+add_compile_options(-fno-math-errno)
 if(VEM_NATIVE)
   add_compile_options(-march=native)
 endif()

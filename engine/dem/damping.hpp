@@ -9,6 +9,8 @@
 //   ViscousDamping: F/m - (2 zeta / t0) v              c = 2 zeta m / t0, mass-proportional
 // The viscous term is explicit (uses v(n-1/2)), not semi-implicit. LIGGGHTS equivalent of the
 // viscous policy: fix viscous with gamma scaled per type as 2 zeta m_type / t0.
+#include <cmath>
+
 namespace vem::dem {
 
 struct NoDamping {
@@ -20,8 +22,10 @@ struct LocalDamping {
   static constexpr const char* kName = "local";
   double d = 0.7;  // dimensionless
   double acceleration(double f, double v, double inv_mass) const {
-    const double sgn = v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
-    const double abs_f = f < 0.0 ? -f : f;
+    // Arithmetic, not selects: the sign of v flips unpredictably in a jammed packing, and
+    // compilers turn the selects into branches.
+    const double sgn = static_cast<double>(v > 0.0) - static_cast<double>(v < 0.0);
+    const double abs_f = std::fabs(f);
     return (f - d * abs_f * sgn) * inv_mass;
   }
 };

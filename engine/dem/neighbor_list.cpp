@@ -15,7 +15,7 @@ namespace {
 
 int thread_count() {
 #ifdef _OPENMP
-  return omp_get_max_threads();
+  return std::min(omp_get_max_threads(), 256);  // row_thread_ holds a byte
 #else
   return 1;
 #endif
@@ -49,7 +49,10 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
     g.r_max = std::max(g.r_max, state.radius[i]);
   }
   const double edges[3] = {box.edges().x, box.edges().y, box.edges().z};
+  std::size_t first = 0;
   for (auto& g : grids_) {
+    g.first = first;
+    first += g.count;
     if (g.count == 0) continue;
     const double one_per_cell = std::cbrt(box.volume() / static_cast<double>(g.count));
     const double target = std::max(2.0 * g.r_max + skin_, one_per_cell);
@@ -58,32 +61,37 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
       g.cell[d] = edges[d] / g.n[d];
     }
     g.start.assign(static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2] + 1, 0);
+    g.packed.resize(g.count);
   }
   // Counting sort by cell; indices ascend within a cell because i ascends.
+  // row_start_ serves as scratch for each particle's cell until build() fills it.
+  std::vector<std::uint32_t>& cell_of = row_start_;
+  cell_of.resize(state.size());
   for (std::size_t i = 0; i < state.size(); ++i) {
     Grid& g = grids_[state.species[i]];
-    ++g.start[static_cast<std::size_t>(g.cell_of(state.position[i])) + 1];
+    const int c = g.cell_of(state.position[i]);
+    cell_of[i] = static_cast<std::uint32_t>(c);
+    ++g.start[static_cast<std::size_t>(c) + 1];
+  }
+  for (auto& g : grids_)
+    for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
+  visit_.resize(state.size());
+  for (std::size_t i = 0; i < state.size(); ++i) {
+    Grid& g = grids_[state.species[i]];
+    // start[c] is the next free slot of cell c during the fill, and start[c + 1] after it.
+    const std::uint32_t slot = g.start[cell_of[i]]++;
+    visit_[g.first + slot] = static_cast<std::uint32_t>(i);
+    g.packed[slot] = {state.position[i], state.radius[i]};
   }
   for (auto& g : grids_) {
     if (g.count == 0) continue;
-    for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
-    g.members.resize(g.count);
-    g.packed.resize(g.count);
-  }
-  std::vector<std::vector<std::uint32_t>> fill(grids_.size());
-  for (std::size_t b = 0; b < grids_.size(); ++b)
-    if (grids_[b].count) fill[b].assign(grids_[b].start.begin(), grids_[b].start.end() - 1);
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    const std::size_t b = state.species[i];
-    Grid& g = grids_[b];
-    const std::uint32_t slot = fill[b][static_cast<std::size_t>(g.cell_of(state.position[i]))]++;
-    g.members[slot] = static_cast<std::uint32_t>(i);
-    g.packed[slot] = {state.position[i], state.radius[i]};
+    for (std::size_t c = g.start.size() - 1; c > 0; --c) g.start[c] = g.start[c - 1];
+    g.start[0] = 0;
   }
 }
 
-void NeighborList::scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
-                            std::vector<std::uint32_t>& out) const {
+std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
+                                   std::vector<std::uint32_t>& out, std::size_t pos) const {
   const Vec3 xi = state.position[i];
   const double ri = state.radius[i];
   const double r_max_a = grids_[state.species[i]].r_max;
@@ -105,27 +113,47 @@ void NeighborList::scan_row(std::size_t i, const ParticleState& state, const Per
         count[d] = 2 * w + 1;
       }
     }
-    // lo >= -w and lo + count <= n + w when the stencil is narrower than the grid: one
-    // conditional shift wraps an index (no modulo in the loop).
+    // Along x the stencil's cells are adjacent in memory: one or two contiguous runs of
+    // candidates per (y, z) row instead of one loop per cell (cells hold about one particle).
+    int run_lo[2], run_hi[2], runs = 1;
+    if (lo[0] < 0) {
+      run_lo[0] = lo[0] + g.n[0], run_hi[0] = g.n[0];
+      run_lo[1] = 0, run_hi[1] = lo[0] + count[0];
+      runs = 2;
+    } else if (lo[0] + count[0] > g.n[0]) {
+      run_lo[0] = lo[0], run_hi[0] = g.n[0];
+      run_lo[1] = 0, run_hi[1] = lo[0] + count[0] - g.n[0];
+      runs = 2;
+    } else {
+      run_lo[0] = lo[0], run_hi[0] = lo[0] + count[0];
+    }
     auto wrap = [](int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); };
+    const Grid::Entry* packed = g.packed.data();
+    const std::uint32_t* who = visit_.data() + g.first;
+    const double cut0 = ri + skin_;
     for (int dz = 0; dz < count[2]; ++dz) {
       const int cz = wrap(lo[2] + dz, g.n[2]);
       for (int dy = 0; dy < count[1]; ++dy) {
         const int cy = wrap(lo[1] + dy, g.n[1]);
         const std::size_t row = (static_cast<std::size_t>(cz) * g.n[1] + cy) * g.n[0];
-        for (int dx = 0; dx < count[0]; ++dx) {
-          const std::size_t c = row + static_cast<std::size_t>(wrap(lo[0] + dx, g.n[0]));
-          const std::uint32_t end = g.start[c + 1];
-          for (std::uint32_t k = g.start[c]; k < end; ++k) {
-            const Grid::Entry& e = g.packed[k];
-            const Vec3 d = box.min_image(xi - e.position);
-            const double cut = ri + e.radius + skin_;
-            if (dot(d, d) < cut * cut && g.members[k] != i) out.push_back(g.members[k]);
+        for (int r = 0; r < runs; ++r) {
+          const std::uint32_t begin = g.start[row + static_cast<std::size_t>(run_lo[r])];
+          const std::uint32_t end = g.start[row + static_cast<std::size_t>(run_hi[r])];
+          if (pos + (end - begin) > out.size()) out.resize(2 * (pos + (end - begin)) + 64);
+          std::uint32_t* dst = out.data();
+          // Branch-free append: write every candidate, keep it by advancing the cursor.
+          for (std::uint32_t k = begin; k < end; ++k) {
+            const Vec3 d = box.min_image(xi - packed[k].position);
+            const double cut = cut0 + packed[k].radius;
+            const std::uint32_t j = who[k];
+            dst[pos] = j;
+            pos += static_cast<std::size_t>((dot(d, d) < cut * cut) & (j != i));
           }
         }
       }
     }
   }
+  return pos;
 }
 
 void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
@@ -133,7 +161,9 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   bin(state, box);
   const int threads = n >= static_cast<std::size_t>(kParallelMin) ? thread_count() : 1;
   thread_rows_.resize(static_cast<std::size_t>(threads));
-  counts_.resize(n);
+  row_start_.resize(n);
+  row_thread_.resize(n);
+  offsets_.resize(n + 1);
 #pragma omp parallel num_threads(threads)
   {
 #ifdef _OPENMP
@@ -141,37 +171,39 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
 #else
     const int t = 0;
 #endif
-    // Contiguous chunks in thread order: the concatenation is the rows in particle order.
+    // Rows are scanned cell by cell (consecutive rows share their candidates in cache) and
+    // written to this thread's buffer; the list is then assembled in particle order.
     const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
     const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
     auto& rows = thread_rows_[static_cast<std::size_t>(t)];
-    rows.clear();
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::size_t before = rows.size();
-      scan_row(i, state, box, rows);
-      counts_[i] = static_cast<std::uint32_t>(rows.size() - before);
+    std::size_t pos = 0;
+    for (std::size_t v = begin; v < end; ++v) {
+      const std::size_t i = visit_[v];
+      row_start_[i] = static_cast<std::uint32_t>(pos);
+      row_thread_[i] = static_cast<std::uint8_t>(t);
+      pos = scan_row(i, state, box, rows, pos);
+      offsets_[i + 1] = static_cast<std::uint32_t>(pos) - row_start_[i];
     }
   }
-  offsets_.resize(n + 1);
   offsets_[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = offsets_[i] + counts_[i];
+  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
   indices_.resize(offsets_[n]);
-  std::size_t at = 0;
-  for (const auto& rows : thread_rows_) {
-    std::copy(rows.begin(), rows.end(), indices_.begin() + static_cast<std::ptrdiff_t>(at));
-    at += rows.size();
-  }
+  parallel_for(n, [&](std::size_t i) {
+    const std::uint32_t* src = thread_rows_[row_thread_[i]].data() + row_start_[i];
+    std::copy(src, src + (offsets_[i + 1] - offsets_[i]), indices_.begin() + offsets_[i]);
+  });
   reference_position_ = state.position;
   reference_radius_ = state.radius;
   ++builds_;
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  std::size_t b = (counts_.capacity() + offsets_.capacity() + indices_.capacity()) * sizeof(std::uint32_t) +
-                  reference_position_.capacity() * sizeof(Vec3) + reference_radius_.capacity() * sizeof(double);
+  std::size_t b = (offsets_.capacity() + indices_.capacity() + row_start_.capacity() + visit_.capacity()) *
+                      sizeof(std::uint32_t) +
+                  row_thread_.capacity() + reference_position_.capacity() * sizeof(Vec3) +
+                  reference_radius_.capacity() * sizeof(double);
   for (const auto& rows : thread_rows_) b += rows.capacity() * sizeof(std::uint32_t);
-  for (const auto& g : grids_)
-    b += (g.start.capacity() + g.members.capacity()) * sizeof(std::uint32_t) + g.packed.capacity() * sizeof(Grid::Entry);
+  for (const auto& g : grids_) b += g.start.capacity() * sizeof(std::uint32_t) + g.packed.capacity() * sizeof(Grid::Entry);
   return b;
 }
 

@@ -50,8 +50,8 @@ class NeighborList {
     int n[3] = {1, 1, 1};      // cells per dimension
     double cell[3] = {1, 1, 1};  // cell edge per dimension, m
     double r_max = 0.0;
-    std::vector<std::uint32_t> start;    // size cells + 1
-    std::vector<std::uint32_t> members;  // particle indices, cell by cell, ascending within a cell
+    std::vector<std::uint32_t> start;  // size cells + 1, into `packed`
+    std::size_t first = 0;             // this grid's members are visit_[first, first + count)
     // Position and radius in member order: a cell's candidates are read from contiguous memory.
     struct Entry {
       Vec3 position;
@@ -63,13 +63,16 @@ class NeighborList {
   };
 
   void bin(const ParticleState& state, const PeriodicBox& box);
-  void scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
-                std::vector<std::uint32_t>& out) const;
+  // Appends row i to out at pos (growing out as needed); returns the new end.
+  std::size_t scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
+                       std::vector<std::uint32_t>& out, std::size_t pos) const;
 
   double skin_;
   std::vector<Grid> grids_;
   std::vector<std::vector<std::uint32_t>> thread_rows_;
-  std::vector<std::uint32_t> counts_;
+  std::vector<std::uint32_t> visit_;      // particle indices, grid by grid, cell by cell, ascending in a cell
+  std::vector<std::uint32_t> row_start_;  // row i's start in its thread's buffer
+  std::vector<std::uint8_t> row_thread_;  // the thread that scanned row i
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> indices_;
   std::vector<Vec3> reference_position_;

@@ -14,11 +14,12 @@ inline constexpr std::size_t kReductionBlock = 1024;
 // spinning threads on a loaded machine turn microseconds into milliseconds.
 inline constexpr long long kParallelMin = 4096;
 
-// body(i) for i in [0, n), in parallel.
+// body(i) for i in [0, n), in parallel when n >= min_parallel (a loop over blocks of particles
+// passes kParallelMin / block size).
 template <class Body>
-void parallel_for(std::size_t n, Body&& body) {
+void parallel_for(std::size_t n, Body&& body, long long min_parallel = kParallelMin) {
   const long long count = static_cast<long long>(n);
-#pragma omp parallel for schedule(static) if (count >= kParallelMin)
+#pragma omp parallel for schedule(static) if (count >= min_parallel)
   for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
 }
 

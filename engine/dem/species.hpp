@@ -44,6 +44,7 @@ class PairTable {
 
   std::size_t species_count() const { return n_; }
   double k_n(std::size_t a, std::size_t b) const { return k_n_[a * n_ + b]; }
+  const double* k_n_row(std::size_t a) const { return k_n_.data() + a * n_; }  // k_n(a, b) = row[b]
   double k_s(std::size_t a, std::size_t b) const { return k_s_[a * n_ + b]; }
   double mu(std::size_t a, std::size_t b) const { return mu_[a * n_ + b]; }
 
