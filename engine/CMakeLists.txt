@@ -4,6 +4,7 @@ add_library(vem_dem STATIC
   dem/inertia.cpp
   dem/neighbor_list.cpp
   dem/observables.cpp
+  dem/spatial_order.cpp
   dem/stepper.cpp
   dem/system.cpp
 )

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "dem/spatial_order.hpp"
 #include "json_reader.hpp"
 
 namespace vem::protocol {
@@ -92,6 +93,18 @@ void place_without_overlap(const vem::dem::PeriodicBox& box, vem::dem::Random& r
       throw InputError(m.str());
     }
   }
+}
+
+void order_spatially(const vem::dem::PeriodicBox& box, std::vector<vem::dem::Vec3>& centres, std::vector<double>& radii,
+                     std::size_t first, std::size_t last) {
+  if (last <= first + 1) return;
+  std::vector<vem::dem::Vec3> c(centres.begin() + static_cast<std::ptrdiff_t>(first), centres.begin() + static_cast<std::ptrdiff_t>(last));
+  std::vector<double> r(radii.begin() + static_cast<std::ptrdiff_t>(first), radii.begin() + static_cast<std::ptrdiff_t>(last));
+  const auto order = vem::dem::morton_order(c, box);
+  vem::dem::apply_order(c, order);
+  vem::dem::apply_order(r, order);
+  std::copy(c.begin(), c.end(), centres.begin() + static_cast<std::ptrdiff_t>(first));
+  std::copy(r.begin(), r.end(), radii.begin() + static_cast<std::ptrdiff_t>(first));
 }
 
 }  // namespace vem::protocol

@@ -21,4 +21,10 @@ void place_without_overlap(const vem::dem::PeriodicBox& box, vem::dem::Random& r
                            const PlacementRequest& request, std::vector<vem::dem::Vec3>& centres,
                            std::vector<double>& radii, const char* what);
 
+// Relabels particles [first, last) of centres/radii along a Morton curve of the box (the same
+// positions, listed so that neighbours are close in memory). The protocol orders each species on
+// its own right after placing it; every code that reproduces its placement must do the same.
+void order_spatially(const vem::dem::PeriodicBox& box, std::vector<vem::dem::Vec3>& centres,
+                     std::vector<double>& radii, std::size_t first, std::size_t last);
+
 }  // namespace vem::protocol

@@ -36,6 +36,7 @@ using vem::dem::Vec3;
 
 namespace {
 
+
 constexpr std::uint8_t kStructural = 0;
 constexpr std::uint8_t kVoid = 1;
 // "VEMCHKP2": the curve rows are not in the checkpoint but in curve.csv, appended at each
@@ -288,6 +289,10 @@ class Runner {
                             centres, radii, "void");
       species.resize(centres.size(), kVoid);
     }
+    // Relabelled along a Morton curve, each species on its own: the same placement, in an order
+    // that keeps neighbours close in memory.
+    order_spatially(cfg.box, centres, radii, 0, static_cast<std::size_t>(s_.structural.count));
+    order_spatially(cfg.box, centres, radii, static_cast<std::size_t>(s_.structural.count), centres.size());
     vem::dem::ParticleState st;
     st.position = centres;
     st.radius = radii;
@@ -328,6 +333,7 @@ class Runner {
       std::vector<double> r = grown.radius;
       place_without_overlap(cfg.box, rng, {s_.voids.count, s_.voids.start_q * r_s_, s_.placement_tries}, c, r,
                             "void");
+      order_spatially(cfg.box, c, r, grown.position.size(), c.size());
       vem::dem::ParticleState st2;
       st2.position = c;
       st2.radius = r;

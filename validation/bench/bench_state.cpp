@@ -37,10 +37,12 @@ vem::dem::ParticleState prepare_state(const vem::protocol::Scene& s, double q) {
   vem::protocol::place_without_overlap(cfg.box, rng, {s.voids.count, s.voids.start_q * r_s, s.placement_tries},
                                        centres, radii, "void");
   vem::dem::ParticleState st;
-  st.position = centres;
-  st.radius = radii;
   st.species.assign(centres.size(), 1);
   std::fill(st.species.begin(), st.species.begin() + static_cast<std::ptrdiff_t>(ns), 0);
+  vem::protocol::order_spatially(cfg.box, centres, radii, 0, ns);  // as the protocol's placement
+  vem::protocol::order_spatially(cfg.box, centres, radii, ns, centres.size());
+  st.position = centres;
+  st.radius = radii;
   vem::dem::System sys(cfg, std::move(st));
   const double t0 = s.t0();
   auto relax = [&](double length_t0) { sys.advance(static_cast<std::uint64_t>(std::ceil(length_t0 * t0 / sys.dt()))); };

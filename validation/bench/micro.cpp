@@ -10,6 +10,7 @@
 #include "dem/integrator.hpp"
 #include "dem/observables.hpp"
 #include "dem/rng.hpp"
+#include "dem/spatial_order.hpp"
 #include "dem/system.hpp"
 
 namespace {
@@ -18,7 +19,8 @@ using namespace vem::dem;
 
 // N spheres of two species (2:1, radii 1 and 0.8) at Phi ~ 0.55, positions uniform: random
 // overlaps of a few per cent, about six contacts per particle, like a compressed VEM state.
-System make_system(std::size_t n, DampingKind damping = DampingKind::local) {
+// Listed in Morton order unless `morton` is false.
+System make_system(std::size_t n, bool morton = true, DampingKind damping = DampingKind::local) {
   const double r1 = 1.0, r2 = 0.8;
   const double n1 = std::floor(n * 2.0 / 3.0), n2 = static_cast<double>(n) - n1;
   const double volume = 4.0 / 3.0 * 3.14159265358979 * (n1 * r1 * r1 * r1 + n2 * r2 * r2 * r2) / 0.55;
@@ -37,6 +39,12 @@ System make_system(std::size_t n, DampingKind damping = DampingKind::local) {
     s.radius.push_back(big ? r1 : r2);
     s.species.push_back(big ? 0 : 1);
   }
+  if (morton) {  // as the protocol orders its placement
+    const auto order = morton_order(s.position, cfg.box);
+    apply_order(s.position, order);
+    apply_order(s.radius, order);
+    apply_order(s.species, order);
+  }
   System sys(cfg, std::move(s));
   sys.advance(1);
   return sys;
@@ -50,8 +58,9 @@ void BM_Step(benchmark::State& state) {
       static_cast<double>(sys.neighbors().entries()) / static_cast<double>(state.range(0));
 }
 
+// range(1): 1 for particles in Morton order (as the protocol places them), 0 for random order.
 void BM_ForceKernel(benchmark::State& state) {
-  System sys = make_system(static_cast<std::size_t>(state.range(0)));
+  System sys = make_system(static_cast<std::size_t>(state.range(0)), state.range(1) != 0);
   ParticleState st = sys.state();
   NeighborList list(sys.config().skin);
   list.build(st, sys.box());
@@ -94,7 +103,7 @@ void BM_CoordinationNumber(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Step)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ForceKernel)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ForceKernel)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NeighborBuild)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Integrator)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CoordinationNumber)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);

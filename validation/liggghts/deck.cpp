@@ -75,6 +75,9 @@ vem::protocol::Snapshot initial_placement(const Scene& s) {
                                          centres, radii, "void");
     species.resize(centres.size(), kV);
   }
+  const auto n_s = static_cast<std::size_t>(s.structural.count);
+  vem::protocol::order_spatially(cfg.box, centres, radii, 0, n_s);  // as the engine's protocol
+  vem::protocol::order_spatially(cfg.box, centres, radii, n_s, centres.size());
   vem::protocol::Snapshot snap;
   snap.box = cfg.box;
   snap.position = centres;
