@@ -589,10 +589,10 @@ class Runner {
       if (s_.expansion.energy_threshold > 0) {
         if (energy_passed_at_ < 0 && last.strain_energy_dimless > s_.expansion.energy_threshold)
           energy_passed_at_ = last.cycle;
-        if (energy_passed_at_ >= 0 && last.cycle - energy_passed_at_ >= s_.expansion.energy_cycles) {
+        const double q_past = (last.cycle - energy_passed_at_) * s_.increment();
+        if (energy_passed_at_ >= 0 && q_past >= s_.expansion.energy_q_past - 1e-12) {
           stop_reason_ = "strain energy passed " + std::to_string(s_.expansion.energy_threshold) + " at cycle " +
-                         std::to_string(energy_passed_at_) + ", then " + std::to_string(s_.expansion.energy_cycles) +
-                         " cycles";
+                         std::to_string(energy_passed_at_) + ", then " + format_q(q_past) + " in q";
           return;
         }
       }

@@ -56,11 +56,15 @@ struct GrowthSpec {
 struct ExpansionSpec {
   double increment_q = 0.0;   // r_S per cycle; 0 = start_q (paper: r_V0 per cycle)
   double q_max = 3.0;         // stop when q reaches this (ours)
-  // Stop `energy_cycles` cycles after E / (N k_nS r_S^2) first exceeds `energy_threshold`
-  // (N = N_S + N_V). threshold <= 0 disables the rule. (ours)
+  // Stop once q is `energy_q_past` beyond the cycle where E / (N k_nS r_S^2) first exceeded
+  // `energy_threshold` (N = N_S + N_V): the curve then reaches the same distance past the
+  // inflection at every increment. threshold <= 0 disables the rule. (ours)
   double energy_threshold = 1e-4;
-  int energy_cycles = 20;
-  RelaxationSpec relaxation{};
+  double energy_q_past = 0.1;
+  // A fixed 1e4 t0 per cycle: where q_i and Phi_T,i of Fig. 1's case stop moving (unchanged at
+  // 3e4 t0; the adaptive rule stops within ~100 t0 and places Phi_T,i 0.07 low), the knee of
+  // the error-against-run-time study (results/error-vs-runtime/, docs/error-vs-runtime.md).
+  RelaxationSpec relaxation{RelaxationSpec::Mode::fixed, 1e4, 1e-3, 1e-4, 0.0, 500.0, 5.0};
 };
 
 struct SnapshotSpec {

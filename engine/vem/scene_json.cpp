@@ -150,7 +150,10 @@ ParsedScene parse_scene(const nlohmann::json& document, const std::string& file)
     s.expansion.q_max = r.number("q_max", d.expansion.q_max, 0.0, kInf, true);
     JsonReader e = r.object("energy_stop");
     s.expansion.energy_threshold = e.number("threshold", d.expansion.energy_threshold, 0.0, kInf);
-    s.expansion.energy_cycles = static_cast<int>(e.integer("cycles", d.expansion.energy_cycles, 0, 1000000));
+    if (e.has("cycles"))
+      e.fail("cycles", "a count of cycles",
+             "q_past, a distance in q (a count of cycles stopped too close to the inflection at fine increments)");
+    s.expansion.energy_q_past = e.number("q_past", d.expansion.energy_q_past, 0.0, kInf);
     e.finish();
     s.expansion.relaxation = read_relaxation(r.object("relaxation"), d.expansion.relaxation);
     r.finish();
@@ -247,7 +250,7 @@ nlohmann::json scene_to_json(const Scene& s) {
   j["expansion"] = {{"increment_q", s.increment()},
                     {"q_max", s.expansion.q_max},
                     {"energy_stop", {{"threshold", s.expansion.energy_threshold},
-                                     {"cycles", s.expansion.energy_cycles}}},
+                                     {"q_past", s.expansion.energy_q_past}}},
                     {"relaxation", relaxation_json(s.expansion.relaxation)}};
   j["seed"] = s.seed;
   j["record"] = {{"cn_epsilon", s.record.cn_epsilon},

@@ -25,7 +25,7 @@ namespace {
 
 const char* kScene = R"({
   "structural": {"count": 300, "volume_fraction": 0.4}, "voids": {"count": 150},
-  "expansion": {"q_max": 1.4}, "record": {"snapshots": {"at_inflection": false}},
+  "expansion": {"q_max": 1.4, "relaxation": {"mode": "adaptive"}}, "record": {"snapshots": {"at_inflection": false}},
   "checkpoint_every": 5, "seed": 1
 })";
 

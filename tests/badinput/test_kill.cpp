@@ -33,7 +33,7 @@ namespace {
 const char* kScene = R"({
   "description": "kill test: N_S 250, n 0.5, Phi_S 0.4",
   "structural": {"count": 250, "volume_fraction": 0.4}, "voids": {"count": 125},
-  "expansion": {"q_max": 1.3}, "checkpoint_every": 5, "seed": 3
+  "expansion": {"q_max": 1.3, "relaxation": {"mode": "adaptive"}}, "checkpoint_every": 5, "seed": 3
 })";
 
 std::vector<std::string> physics_rows(const std::string& csv) {
@@ -212,7 +212,7 @@ namespace {
 const char* kStudy = R"({
   "figure": "killtest",
   "caption": "kill test: three small cases",
-  "scene": {"structural": {"count": 200, "volume_fraction": 0.4}, "expansion": {"q_max": 1.1}, "checkpoint_every": 5},
+  "scene": {"structural": {"count": 200, "volume_fraction": 0.4}, "expansion": {"q_max": 1.1, "relaxation": {"mode": "adaptive"}}, "checkpoint_every": 5},
   "presets": {"ci": {"cases": [{"voids": {"count": 100}}, {"voids": {"count": 60}}, {"voids": {"count": 140}}], "seeds": [1]}}
 })";
 

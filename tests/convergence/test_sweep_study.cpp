@@ -36,7 +36,8 @@ const char* kMinimal = R"({"study": "s", "bases": {"a": {"scene": {"voids": {"co
   "presets": {"p": {"seeds": [1, 2], "sweeps": [
     {"name": "len", "with": {"expansion": {"relaxation": {"mode": "fixed"}}},
      "set": "/expansion/relaxation/length", "values": [10, 100],
-     "extra": [{"label": "adaptive", "scene": {}}], "reference": 100, "default": "adaptive"}]}}})";
+     "extra": [{"label": "adaptive", "scene": {"expansion": {"relaxation": {"mode": "adaptive"}}}}],
+     "reference": 100, "default": "adaptive"}]}}})";
 
 TEST(SweepStudy, CommittedStudyExpands) {
   const auto st = load_sweep_study(std::string(VEM_SOURCE_DIR) + "/studies/error_vs_runtime.json");

@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "json_reader.hpp"
+#include "figure.hpp"
+#include "scene_json.hpp"
 #include "study.hpp"
 
 using namespace vem::studies;
@@ -79,4 +81,24 @@ TEST(Studies, ErrorsNameTheFilePresetAndCase) {
   }
   e = error_of(R"({"figure": "f"})");
   EXPECT_NE(e.find("/presets: expected presets with cases, or \"uses\""), std::string::npos) << e;
+}
+
+// Runs relaxed for less than the converged length (or adaptively) are named; converged ones not.
+TEST(Studies, UnconvergedRelaxationIsLabelled) {
+  auto run = [](const char* relaxation, double k_nv) {
+    vem::studies::CaseResult r;
+    r.c.scene = vem::protocol::parse_scene(nlohmann::json::parse(std::string(R"({"voids": {"k_n": )") +
+                                                                 std::to_string(k_nv) + R"(}, "expansion": {"relaxation": )" +
+                                                                 relaxation + "}}"),
+                                           "t.json")
+                    .scene;
+    return r;
+  };
+  EXPECT_EQ(vem::reproduce::unconverged_relaxation({run("{}", 100), run(R"({"length": 30000})", 100)}), "");
+  EXPECT_EQ(vem::reproduce::unconverged_relaxation({run(R"({"length": 3000})", 1e-5)}), "");  // soft voids
+  EXPECT_EQ(vem::reproduce::unconverged_relaxation(
+                {run(R"({"length": 1000})", 100), run(R"({"length": 1000})", 100), run("{}", 100)}),
+            "1000 t0 per cycle (converged: 1e+04 t0) for 2 of 3 runs");
+  EXPECT_EQ(vem::reproduce::unconverged_relaxation({run(R"({"mode": "adaptive"})", 100)}),
+            "the adaptive rule for 1 of 1 runs");
 }

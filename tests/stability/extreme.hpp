@@ -27,7 +27,9 @@ namespace vem::testing {
 inline nlohmann::json base_scene() {
   return {{"structural", {{"count", 300}, {"volume_fraction", 0.4}}},
           {"voids", {{"count", 150}}},
-          {"expansion", {{"q_max", 1.4}}},
+          // The adaptive relaxation (the default when the suite was written): the suite checks
+          // the engine's limits, not converged curves, and a fixed 1e4 t0 per cycle would cost 28x.
+          {"expansion", {{"q_max", 1.4}, {"relaxation", {{"mode", "adaptive"}}}}},
           {"record", {{"positions", false}, {"snapshots", {{"at_inflection", false}}}}},
           {"seed", 1}};
 }

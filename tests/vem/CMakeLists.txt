@@ -1,6 +1,7 @@
 # Tests of engine/vem: scene files, placement, the protocol end to end, checkpoints.
 add_executable(vem_tests
   test_end_to_end.cpp
+  test_energy_stop.cpp
   test_placement.cpp
   test_resume.cpp
   test_scene_parsing.cpp

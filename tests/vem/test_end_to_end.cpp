@@ -1,5 +1,6 @@
 // End to end: small VEM runs (N_S 400, n 0.5, Phi_S 0.4, the paper's stiffnesses and damping,
-// our default relaxation), asserting the shape of Fig. 1 without tuning anything:
+// 1000 t0 of relaxation per cycle, a tenth of the converged default), asserting the shape of
+// Fig. 1 without tuning anything:
 //   - Phi_T at the inflection within [0.55, 0.66];
 //   - CN rises by at least 2 within a window of 0.15 in q n^(1/3);
 //   - the stage-I slope is below a fifth of the maximum slope;
@@ -19,10 +20,10 @@ using namespace vem::protocol;
 
 namespace {
 
-Scene small_scene(std::uint64_t seed) {
+Scene small_scene(std::uint64_t seed, double relaxation_t0 = 1000) {
   nlohmann::json j = {{"structural", {{"count", 400}, {"volume_fraction", 0.4}}},
                       {"voids", {{"count", 200}}},
-                      {"expansion", {{"q_max", 1.6}}},
+                      {"expansion", {{"q_max", 1.6}, {"relaxation", {{"mode", "fixed"}, {"length", relaxation_t0}}}}},
                       {"record", {{"positions", false}, {"snapshots", {{"at_inflection", false}}}}},
                       {"seed", seed}};
   return parse_scene(j, "small.json").scene;
@@ -47,8 +48,9 @@ double max_rise(const std::vector<double>& x, const std::vector<double>& y, doub
 
 TEST(EndToEnd, CurveHasTheThreeStagesOfFig1) {
   // Phi_T,i and the rise are judged on the mean over the seeds (the curve's shape, not one
-  // realisation of it): measured at N_S 400 (commit of this test) the seeds give Phi_T,i
-  // 0.548-0.569 and rises 1.87-2.21, so a single seed can sit on either side of a threshold.
+  // realisation of it). The error-against-run-time study measured Phi_T,i 0.592 +- 0.005 (three
+  // seeds) at this length and n; with the adaptive rule (the former default) the mean sat at the
+  // threshold, 0.549-0.561 depending on the particles' labelling.
   const double n = 0.5;
   double phi_sum = 0, rise_sum = 0;
   const std::uint64_t seeds[] = {1, 2, 3};
@@ -92,7 +94,7 @@ TEST(EndToEnd, CurveHasTheThreeStagesOfFig1) {
 }
 
 TEST(EndToEnd, DeterministicAndIndependentOfThreadCount) {
-  Scene s = small_scene(11);
+  Scene s = small_scene(11, 100);
   s.expansion.q_max = 0.8;  // enough cycles for contacts and rebuilds, quick
   omp_set_num_threads(1);
   const auto a = run_in(s, "det1");

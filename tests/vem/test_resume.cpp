@@ -23,7 +23,7 @@ const std::string kScene = R"({
   "description": "resume test: N_S 250, n 0.5, Phi_S 0.4",
   "structural": {"count": 250, "volume_fraction": 0.4},
   "voids": {"count": 125},
-  "expansion": {"q_max": 1.3},
+  "expansion": {"q_max": 1.3, "relaxation": {"mode": "adaptive"}},
   "checkpoint_every": 5,
   "seed": 3
 })";

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 #include <sstream>
 
@@ -477,6 +478,26 @@ double run_time_of(const std::vector<CaseResult>& runs) {
 
 }  // namespace
 
+// results/error-vs-runtime/: sweeps relaxation_local and relaxation_local_long (fig1 bases),
+// and the knee of base fig6_Kn1e-8.
+double converged_relaxation_t0(const vem::protocol::Scene& s) {
+  return s.voids.material.k_n / s.structural.material.k_n < 1e-4 ? 3000.0 : 1e4;
+}
+
+std::string unconverged_relaxation(const std::vector<CaseResult>& runs) {
+  std::map<std::string, std::size_t> short_runs;
+  for (const auto& r : runs) {
+    const auto& x = r.c.scene.expansion.relaxation;
+    if (x.mode == vem::protocol::RelaxationSpec::Mode::adaptive) ++short_runs["the adaptive rule"];
+    else if (x.length < converged_relaxation_t0(r.c.scene) - 1e-9)
+      ++short_runs[g(x.length, 4) + " t0 per cycle (converged: " + g(converged_relaxation_t0(r.c.scene), 4) + " t0)"];
+  }
+  std::string out;
+  for (const auto& [what, count] : short_runs)
+    out += (out.empty() ? "" : "; ") + what + " for " + std::to_string(count) + " of " + std::to_string(runs.size()) + " runs";
+  return out;
+}
+
 FigureResult derive_figure(const vem::studies::StudySpec& study, const ResultsByFigure& results,
                            const PublishedValues& published, const DeriveOptions& options) {
   auto own = [&]() -> const std::vector<CaseResult>& {
@@ -503,6 +524,11 @@ FigureResult derive_figure(const vem::studies::StudySpec& study, const ResultsBy
     if (it == results.end()) continue;
     f.run_time += run_time_of(it->second);
     f.runs += it->second.size();
+    const std::string short_relaxation = unconverged_relaxation(it->second);
+    if (!short_relaxation.empty())
+      f.notes.push_back("NOT CONVERGED (" + s + "'s runs): relaxed by " + short_relaxation +
+                        ". The error-against-run-time study gives the bias of each length "
+                        "(results/error-vs-runtime/table.csv, sweep relaxation_local).");
   }
   return f;
 }

@@ -35,6 +35,14 @@ struct DeriveOptions {
 
 using ResultsByFigure = std::map<std::string, std::vector<vem::studies::CaseResult>>;
 
+// The relaxation length per cycle (t0) at which the error-against-run-time study found q_i and
+// Phi_T,i converged: 1e4 t0, 3000 t0 for soft voids (K_n < 1e-4).
+double converged_relaxation_t0(const vem::protocol::Scene& scene);
+
+// What relaxed the runs that are not converged, e.g. "1000 t0 per cycle (converged: 1e+04 t0) for
+// 3 of 3 runs"; empty when every run is. derive_figure adds it to the notes as NOT CONVERGED.
+std::string unconverged_relaxation(const std::vector<vem::studies::CaseResult>& runs);
+
 FigureResult derive_figure(const vem::studies::StudySpec& study, const ResultsByFigure& results,
                            const PublishedValues& published, const DeriveOptions& options);
 
