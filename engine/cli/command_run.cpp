@@ -32,9 +32,11 @@ struct RunArgs {
 std::string duration(double s) {
   char b[32];
   if (s < 0) return "?";
-  if (s < 120) std::snprintf(b, sizeof b, "%.0fs", s);
-  else if (s < 7200) std::snprintf(b, sizeof b, "%.0fm%02.0fs", std::floor(s / 60), std::fmod(s, 60));
-  else std::snprintf(b, sizeof b, "%.0fh%02.0fm", std::floor(s / 3600), std::fmod(s / 60, 60));
+  // Rounded once, then split: 179.6 s is 3m00s, not 2m60s.
+  const long t = std::lround(s), m = std::lround(s / 60);
+  if (t < 120) std::snprintf(b, sizeof b, "%lds", t);
+  else if (t < 7200) std::snprintf(b, sizeof b, "%ldm%02lds", t / 60, t % 60);
+  else std::snprintf(b, sizeof b, "%ldh%02ldm", m / 60, m % 60);
   return b;
 }
 
