@@ -7,6 +7,9 @@
 
 #include <cmath>
 
+#include <filesystem>
+
+#include "error_report.hpp"
 #include "error_table.hpp"
 #include "scene_json.hpp"
 #include "synthetic.hpp"
@@ -164,6 +167,33 @@ TEST(ErrorTable, InterceptFitReturnsKnownLimits) {
   EXPECT_GT(chi, kMaxChi2Dof);
   // Too few points: nothing.
   EXPECT_FALSE(std::isfinite(fit_intercept({1.0}, {1.0}, {0.1}).value));
+}
+
+}  // namespace
+}  // namespace vem::convergence
+
+namespace vem::convergence {
+namespace {
+
+// A base whose reference has no inflection has no error to draw: no plot, no gnuplot failure.
+TEST(ErrorReport, ABaseWithoutErrorsGetsNoPlot) {
+  BaseResult b;
+  b.base = "no_reference";
+  SweepResult sw;
+  sw.sweep = "increment";
+  SettingResult ref, other;
+  ref.label = "0.0025";
+  ref.reference = true;  // found = false: its curves had no inflection
+  other.label = "0.005";
+  other.found = true;
+  other.wall_per_run = 5.0;
+  for (auto& e : other.error) e.value = std::nan("");  // no reference value to subtract
+  sw.settings = {ref, other};
+  b.sweeps = {sw};
+  const std::string dir = ::testing::TempDir() + "/evr_no_errors";
+  std::filesystem::remove_all(dir);
+  EXPECT_TRUE(write_plots(dir, {b}).empty());
+  EXPECT_FALSE(std::filesystem::exists(dir + "/no_reference/plot.png"));
 }
 
 }  // namespace

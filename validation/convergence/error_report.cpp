@@ -30,6 +30,15 @@ nlohmann::json value_json(const Value& v) {
 
 nlohmann::json num(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); }
 
+// True when some setting of some sweep of the base has an error (a found inflection and a
+// reference that has one).
+bool has_errors(const BaseResult& b) {
+  for (const auto& sw : b.sweeps)
+    for (const auto& s : sw.settings)
+      if (s.found && !s.reference && std::isfinite(s.error[0].value)) return true;
+  return false;
+}
+
 }  // namespace
 
 std::string table_csv(const std::vector<BaseResult>& bases) {
@@ -112,12 +121,12 @@ std::string report_markdown(const ReportProvenance& p, const std::vector<BaseRes
     << " (" << p.cached << " from the cache); total run time of the runs " << g(p.wall_time / 60.0, 3) << " min\n";
   if (!p.note.empty()) o << "- preset: " << p.note << "\n";
   o << "\nEvery number below was produced by the command above. How to read it:\n\n"
-       "- Each sweep varies one knob around the scene defaults; every other setting is the default.\n"
+       "- Each sweep varies one knob around the study's base scene (the study's `scene`, then the base's); every other setting stays at that scene's value.\n"
        "- value: the inflection of CN(q) on all seeds of a setting (P-spline estimator, "
        "docs/curve-analysis.md), +- its bootstrap standard uncertainty over seeds.\n"
        "- error: value minus the value at the sweep's reference (its tightest setting), +- both "
        "uncertainties combined.\n"
-       "- band: the seed-to-seed standard deviation of one run's value at the scene defaults. An "
+       "- band: the seed-to-seed standard deviation of one run's value at the sweep's default setting. An "
        "error inside the band is below what one more seed changes: extra accuracy buys nothing there.\n"
        "- knee: the cheapest setting whose error is inside the band for all four quantities.\n"
        "- run time: wall seconds per run (one thread), mean over the seeds. Two runs share the 2-core "
@@ -131,7 +140,8 @@ std::string report_markdown(const ReportProvenance& p, const std::vector<BaseRes
     o << "Band (seed-to-seed sd at the defaults, from " << (b.band_from.empty() ? "no default setting" : b.band_from)
       << "): ";
     for (std::size_t k = 0; k < kQuantities; ++k) o << (k ? ", " : "") << kQuantityNames[k] << " " << g(b.band[k], 3);
-    o << ".\n\n![" << b.base << "](" << b.base << "/plot.png)\n\n";
+    if (has_errors(b)) o << ".\n\n![" << b.base << "](" << b.base << "/plot.png)\n\n";
+    else o << ".\n\nNo plot: no setting has an error to draw (no reference with an inflection).\n\n";
     for (const auto& sw : b.sweeps) {
       o << "### " << sw.knob << " (`" << sw.sweep << "`)\n\n";
       o << "| setting | run time (s/run) | t0/cycle | capped | q_i | CN_i | dCN/dq|_i | Phi_T,i | error q_i | error CN_i | error slope | error Phi_T,i |\n";
@@ -178,8 +188,11 @@ std::string report_markdown(const ReportProvenance& p, const std::vector<BaseRes
 }
 
 std::vector<std::string> write_plots(const std::string& dir, const std::vector<BaseResult>& bases) {
+  // A base without a single error to draw gets no plot (the report says so): gnuplot refuses an
+  // empty log-scale range.
   std::vector<std::string> notes;
   for (const auto& b : bases) {
+    if (!has_errors(b)) continue;
     const fs::path d = fs::path(dir) / b.base;
     fs::create_directories(d);
     std::ostringstream gp;
