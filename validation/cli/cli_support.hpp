@@ -31,7 +31,11 @@ inline std::string self_binary() {
 inline vem::studies::RunnerOptions runner_options(const std::string& cache, int jobs, bool keep_going) {
   vem::studies::RunnerOptions o;
   o.cache_dir = cache;
-  o.jobs = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  o.jobs = jobs > 0 ? jobs : cores;
+  // Cores left over by fewer jobs go to each run's threads (a run is bit-identical on any number
+  // of threads, so this changes the speed, not the cached results).
+  o.threads_per_case = std::max(1, cores / o.jobs);
   o.vem_binary = self_binary();
   o.engine_id = build_engine_id();
   o.keep_going = keep_going;
