@@ -137,7 +137,7 @@ std::string report_markdown(const ReportProvenance& p, const std::vector<BaseRes
        "the reference has no error and is not drawn.\n\n";
   for (const auto& b : bases) {
     o << "## " << b.base << "\n\n" << b.caption << "\n\n";
-    o << "Band (seed-to-seed sd at the defaults, from " << (b.band_from.empty() ? "no default setting" : b.band_from)
+    o << "Band (seed-to-seed sd at the sweep's default setting, from " << (b.band_from.empty() ? "no default setting" : b.band_from)
       << "): ";
     for (std::size_t k = 0; k < kQuantities; ++k) o << (k ? ", " : "") << kQuantityNames[k] << " " << g(b.band[k], 3);
     if (has_errors(b)) o << ".\n\n![" << b.base << "](" << b.base << "/plot.png)\n\n";

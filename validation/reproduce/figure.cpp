@@ -453,7 +453,10 @@ FigureResult vs_kn(const ResultsByFigure& results, const PublishedValues& p, con
     for (const auto& r : rows)
       if (r.gi.inf.found && std::abs(r.grp->k_ratio() - 0.1) < 1e-9 && std::abs(r.grp->n() - 0.5) < 1e-9) {
         const double s = r.gi.inf.slope.value, eq8 = 9.16 / std::cbrt(0.5), eq3 = 410.3 * std::pow(1e-4, 0.2);
-        f.notes.push_back("Eq. 3 vs Eq. 8 at n 0.5, K_n 0.1: reproduced dCN/dq|_i " + g(s, 4) + " +- " + g(r.gi.inf.slope.se, 2) +
+        const double se = r.gi.inf.slope.se;
+        f.notes.push_back("Eq. 3 vs Eq. 8 at n 0.5, K_n 0.1 (k_nS " + g(r.grp->scene().structural.material.k_n, 3) +
+                          " N/m): reproduced dCN/dq|_i " + g(s, 4) +
+                          (std::isfinite(se) ? " +- " + g(se, 2) : " (one seed: no uncertainty)") +
                           "; Eq. 8 gives " + g(eq8, 3) + ", Eq. 3's plateau >= " + g(eq3, 3) + ": the simulation supports Eq. " +
                           (std::abs(s - eq8) < std::abs(s - eq3) ? "8" : "3"));
       }
