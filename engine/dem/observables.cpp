@@ -90,6 +90,7 @@ ContactSummary summarize_contacts(const System& system) {
 
   ContactSummary out;
   out.contacts_per_pair.assign(ns * ns, 0);
+  out.max_overlap_per_pair.assign(ns * ns, 0.0);
   std::vector<Vec3> net(n);
   std::vector<std::uint32_t> degree(n, 0);
   std::vector<double> stiffness_load(n, 0.0);  // sum_j k_ij (1/m_i + 1/sqrt(m_i m_j)), 1/s^2
@@ -102,7 +103,9 @@ ContactSummary summarize_contacts(const System& system) {
     if (j < i) return;  // the pair quantities once
     const std::size_t a = s.species[i], b = s.species[j];
     ++out.contacts;
-    ++out.contacts_per_pair[std::min(a, b) * ns + std::max(a, b)];
+    const std::size_t pair = std::min(a, b) * ns + std::max(a, b);
+    ++out.contacts_per_pair[pair];
+    out.max_overlap_per_pair[pair] = std::max(out.max_overlap_per_pair[pair], overlap);
     out.strain_energy += LinearNormal::energy(k, overlap);
     out.max_overlap = std::max(out.max_overlap, overlap);
     out.overlap_volume += lens_volume(s.radius[i], s.radius[j], r);

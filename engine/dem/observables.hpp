@@ -14,6 +14,7 @@ struct ContactSummary {
   std::vector<std::size_t> contacts_per_pair;  // [a * species + b], a <= b filled
   double strain_energy = 0.0;                  // J, sum k_n U_n^2 / 2 over contacts
   double max_overlap = 0.0;                    // m
+  std::vector<double> max_overlap_per_pair;    // m, [a * species + b], a <= b filled (summarize_contacts)
   // Sum of the lens volumes of all overlapping pairs (m^3): the union volume of the spheres is
   // sum V_i minus this, up to triple overlaps.
   double overlap_volume = 0.0;

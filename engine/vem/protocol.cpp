@@ -313,15 +313,22 @@ class Runner {
       growth_total.cap_hit = growth_total.cap_hit || last.cap_hit;
       report({"growth", k, 0.0, 0.0, rate(), -1.0, last.cap_hit});
     }
-    // The grown structure must be relaxed: the last growth step ended by an equilibrium rule, and
-    // not by force balance with overlaps left (a jammed, stressed structure). "quiet" allows the
-    // transient collisions of a cooling gas.
+    // The grown structure must be relaxed: the last growth step must not end, by its cap or by
+    // force balance, with structural overlaps above tol_delta (a jammed, stressed structure).
+    // "quiet" allows the transient collisions of a cooling gas. Only structure-structure contacts
+    // count: a tiny soft void (K_n 1e-4) engulfed by a growing structural particle overlaps it by
+    // more than its own diameter and never balances, while the structure itself is relaxed.
     const double tol = s_.growth.relaxation.tol_delta * r_s_;
-    if (m > 0 && (last.cap_hit || (last.stop == "balanced" && last.summary.max_overlap > tol))) {
+    const auto& per_pair = last.summary.max_overlap_per_pair;
+    const std::size_t ns = system_->pairs().species_count();
+    const double ss_overlap = per_pair.size() > kStructural * ns + kStructural
+                                  ? per_pair[kStructural * ns + kStructural] : last.summary.max_overlap;
+    if (m > 0 && (last.cap_hit || last.stop == "balanced") && ss_overlap > tol) {
       std::ostringstream msg;
       msg << "the structure is still stressed after growth: the last growth relaxation ended by "
           << (last.cap_hit ? "its cap (/growth/relaxation/cap)" : "force balance with overlaps left")
-          << ", largest overlap " << last.summary.max_overlap / r_s_ << " r_S (/growth/relaxation/tol_delta = "
+          << ", largest overlap " << ss_overlap / r_s_ << " r_S between structural particles (of any pair "
+          << last.summary.max_overlap / r_s_ << " r_S; /growth/relaxation/tol_delta = "
           << s_.growth.relaxation.tol_delta << "), unbalanced-force ratio " << last.summary.unbalanced_force_ratio
           << "; Phi_S " << s_.structural.volume_fraction
           << " may be above what growth without friction can reach, or /growth/relaxation/cap is too short";

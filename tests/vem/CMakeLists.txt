@@ -2,6 +2,7 @@
 add_executable(vem_tests
   test_end_to_end.cpp
   test_energy_stop.cpp
+  test_growth_check.cpp
   test_placement.cpp
   test_resume.cpp
   test_scene_parsing.cpp
