@@ -7,7 +7,7 @@ set grid
 set xlabel 'q'
 set ylabel 'CN'
 set key outside right
-plot 'curve_knS1e+03_knV1e+00.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+03, K_n 0.001', 'curve_knS1e+03_knV1e+01.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+03, K_n 0.01', 'curve_knS1e+03_knV1e+02.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+03, K_n 0.1', 'curve_knS1e+03_knV1e+03.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+03, K_n 1', 'curve_knS1e+02_knV1e+01.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+02, K_n 0.1'
+plot 'curve_knS1e+03_knV1e-01.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+03, K_n 0.0001', 'curve_knS1e+03_knV1e+00.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+03, K_n 0.001', 'curve_knS1e+03_knV1e+01.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+03, K_n 0.01', 'curve_knS1e+03_knV1e+02.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+03, K_n 0.1', 'curve_knS1e+03_knV1e+03.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+03, K_n 1', 'curve_knS1e+02_knV1e-02.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+02, K_n 0.0001', 'curve_knS1e+02_knV1e+01.csv' using 1:2 with lines lw 2 title 'k_{nS} 1e+02, K_n 0.1'
 set terminal pngcairo size 900,600 enhanced
 set output 'plot.png'
 replot
