@@ -484,7 +484,9 @@ double run_time_of(const std::vector<CaseResult>& runs) {
 // results/error-vs-runtime/: sweeps relaxation_local and relaxation_local_long (fig1 bases),
 // and the knee of base fig6_Kn1e-8.
 double converged_relaxation_t0(const vem::protocol::Scene& s) {
-  return s.voids.material.k_n / s.structural.material.k_n < 1e-4 ? 3000.0 : 1e4;
+  // The scene default is that converged length (engine/vem/scene.hpp): one number, not two.
+  static const double stiff = vem::protocol::ExpansionSpec{}.relaxation.length;
+  return s.voids.material.k_n / s.structural.material.k_n < 1e-4 ? 3000.0 : stiff;
 }
 
 std::string unconverged_relaxation(const std::vector<CaseResult>& runs) {
