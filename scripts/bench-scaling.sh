@@ -25,9 +25,13 @@ series() {  # $1: name prefix, $2: suffix after N ("" or "/0", "/1")
     n = substr($1, length(p) + 1); sub(/[\/"].*/, "", n); print n, 1e9 / $7 }' "$out/micro.csv"
 }
 tmp=$(mktemp -d)
-series BM_ForceKernel /1 > "$tmp/force_morton"
-series BM_ForceKernel /0 > "$tmp/force_random"
-series BM_NeighborBuild "" > "$tmp/build"
+# BM_ForceKernel/N/order/kind (order 1 Morton, 0 random; kind 1 half list, 0 full list),
+# BM_NeighborBuild/N/kind.
+series BM_ForceKernel /1/1 > "$tmp/force_morton"
+series BM_ForceKernel /0/1 > "$tmp/force_random"
+series BM_ForceKernel /1/0 > "$tmp/force_full"
+series BM_NeighborBuild /1 > "$tmp/build"
+series BM_NeighborBuild /0 > "$tmp/build_full"
 series BM_Integrator "" > "$tmp/integrate"
 series BM_CoordinationNumber "" > "$tmp/cn"
 for term in "svg size 720,480" "pngcairo size 720,480"; do
@@ -42,9 +46,11 @@ set key top left
 set xrange [500:2e6]
 set yrange [5:3000]
 set title 'Kernels against N, one thread (flat = linear cost)'
-plot '$tmp/force_morton' using 1:2 with linespoints title 'force kernel, Morton order', \
-     '$tmp/force_random' using 1:2 with linespoints title 'force kernel, random order', \
-     '$tmp/build' using 1:2 with linespoints title 'neighbour build', \
+plot '$tmp/force_morton' using 1:2 with linespoints title 'force kernel, half list, Morton order', \
+     '$tmp/force_random' using 1:2 with linespoints title 'force kernel, half list, random order', \
+     '$tmp/force_full' using 1:2 with linespoints title 'force kernel, full list, Morton order', \
+     '$tmp/build' using 1:2 with linespoints title 'neighbour build, half list', \
+     '$tmp/build_full' using 1:2 with linespoints title 'neighbour build, full list', \
      '$tmp/integrate' using 1:2 with linespoints title 'integrator', \
      '$tmp/cn' using 1:2 with linespoints title 'CN observable'
 GP

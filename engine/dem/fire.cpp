@@ -50,7 +50,7 @@ class FireStepper final : public Stepper {
         ctx.neighbors.build(s, ctx.box);
         stale_ = false;
       }
-      compute_forces(ctx, NoShear{});
+      compute_forces(ctx, NoShear{}, pair_scale_);
       const Powers pw = blocked_reduce(s.size(), Powers{}, powers_, [&](std::size_t b, std::size_t e) {
         Powers acc;
         for (std::size_t i = b; i < e; ++i) {
@@ -107,6 +107,7 @@ class FireStepper final : public Stepper {
   int positive_ = 0;
   std::vector<Powers> powers_;
   std::vector<double> scratch_;
+  std::vector<double> pair_scale_;  // half list: one force scale per entry
 };
 
 }  // namespace

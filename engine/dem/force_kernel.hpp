@@ -1,7 +1,7 @@
 #pragma once
-// The pair loop, written once. For each particle i it sums the contact forces of its full
-// neighbour-list row (no atomics, fixed order), with the normal law and, when the shear policy
-// has state, the incremental shear spring and its torque.
+// The pair loops. Frictionless: each particle sums the contacts of its row, and with a half list
+// also the reactions of the pairs other rows hold (no atomics, fixed order). Frictional: full
+// rows with the incremental shear spring and its torque.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -30,55 +30,91 @@ struct ContactBuffer {
   static constexpr std::size_t kCapacity = 256;
   double dx[kCapacity], dy[kCapacity], dz[kCapacity];
   double r2[kCapacity], reach[kCapacity], k_n[kCapacity], scale[kCapacity];
-  std::uint32_t row[kCapacity];  // particle index
+  std::uint32_t row[kCapacity];    // particle index
+  std::uint32_t entry[kCapacity];  // list entry (half lists)
   std::size_t count = 0;
 
-  // Passes 2 and 3 for the buffered contacts; force[row] accumulates.
-  void flush(Vec3* force) {
+  // Passes 2 and 3 for the buffered contacts; force[row] accumulates. With `pair_scale` (half
+  // lists) each contact's scale is kept by entry for its partner's reaction.
+  void flush(Vec3* force, double* pair_scale) {
     for (std::size_t m = 0; m < count; ++m) {
       const double r = std::sqrt(r2[m]);
       scale[m] = LinearNormal::force(k_n[m], reach[m] - r) / r;
     }
     for (std::size_t m = 0; m < count; ++m) force[row[m]] += Vec3{dx[m], dy[m], dz[m]} * scale[m];
+    if (pair_scale != nullptr)
+      for (std::size_t m = 0; m < count; ++m) pair_scale[entry[m]] = scale[m];
     count = 0;
   }
 };
 
-}  // namespace detail
-
-inline void compute_forces(StepContext& ctx, NoShear) {
+// Pass 1 over the rows of one block: the rows' own contacts, walked as one flat loop over the
+// block's entries (a loop per row would pay a mispredicted exit per row, at 2 - 7 entries per
+// row as much as the arithmetic). With a half list, every entry's scale is also stored (0 for
+// entries not in contact) for pass 2.
+inline void row_block_forces(StepContext& ctx, std::size_t block, std::size_t rows, double* pair_scale) {
   ParticleState& s = ctx.state;
   const std::uint32_t* offsets = ctx.neighbors.offsets().data();
   const std::uint32_t* indices = ctx.neighbors.indices().data();
+  const std::uint32_t* owners = ctx.neighbors.owners().data();
   const Vec3* position = s.position.data();
   const double* radius = s.radius.data();
   const std::uint8_t* species = s.species.data();
+  const std::size_t species_count = ctx.pairs.species_count();
+  const double* k_table = ctx.pairs.k_n_row(0);
   Vec3* force = s.force.data();
+  ContactBuffer buf;
+  const std::size_t i_begin = block * rows, i_end = std::min(s.size(), (block + 1) * rows);
+  for (std::size_t i = i_begin; i < i_end; ++i) force[i] = Vec3{};
+  for (std::uint32_t k = offsets[i_begin]; k < offsets[i_end]; ++k) {
+    const std::uint32_t i = owners[k], j = indices[k];
+    const Vec3 d = ctx.box.min_image(position[i] - position[j]);
+    const double r2 = dot(d, d);
+    const double reach = radius[i] + radius[j];
+    const std::size_t c = buf.count;
+    buf.dx[c] = d.x, buf.dy[c] = d.y, buf.dz[c] = d.z;
+    buf.r2[c] = r2, buf.reach[c] = reach, buf.k_n[c] = k_table[species[i] * species_count + species[j]];
+    buf.row[c] = i;
+    buf.entry[c] = k;
+    if (pair_scale != nullptr) pair_scale[k] = 0.0;
+    buf.count += static_cast<std::size_t>((r2 < reach * reach) & (r2 > 0.0));
+    if (buf.count == ContactBuffer::kCapacity) buf.flush(force, pair_scale);
+  }
+  buf.flush(force, pair_scale);
+}
+
+}  // namespace detail
+
+// `pair_scale` is the half list's per-entry scratch (one double per entry), kept by the caller.
+inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_scale) {
   constexpr std::size_t kRows = 64;
-  const std::size_t n = s.size();
-  parallel_for((n + kRows - 1) / kRows, [&](std::size_t block) {
-    detail::ContactBuffer buf;
-    const std::size_t i_end = std::min(n, (block + 1) * kRows);
-    for (std::size_t i = block * kRows; i < i_end; ++i) {
-      force[i] = Vec3{};
-      const Vec3 xi = position[i];
-      const double ri = radius[i];
-      const double* k_row = ctx.pairs.k_n_row(species[i]);
-      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-        const std::uint32_t j = indices[k];
-        const Vec3 d = ctx.box.min_image(xi - position[j]);
-        const double r2 = dot(d, d);
-        const double reach = ri + radius[j];
-        const std::size_t c = buf.count;
-        buf.dx[c] = d.x, buf.dy[c] = d.y, buf.dz[c] = d.z;
-        buf.r2[c] = r2, buf.reach[c] = reach, buf.k_n[c] = k_row[species[j]];
-        buf.row[c] = static_cast<std::uint32_t>(i);
-        buf.count += static_cast<std::size_t>((r2 < reach * reach) & (r2 > 0.0));
-        if (buf.count == detail::ContactBuffer::kCapacity) buf.flush(force);
-      }
+  const std::size_t n = ctx.state.size();
+  const std::size_t blocks = (n + kRows - 1) / kRows;
+  const long long min_blocks = kParallelMin / static_cast<long long>(kRows);
+  if (ctx.neighbors.kind() == ListKind::full) {
+    parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, nullptr); }, min_blocks);
+    return;
+  }
+  // Half list. Pass 1: each pair once, in the row of its lower index. Pass 2: particle j takes
+  // the reaction -d s of every pair that row i holds, d recomputed from the same operands, so it
+  // is the exact negative of i's term (Newton's third law to the last bit). Each particle's sum
+  // runs in a fixed order (own row, then owners ascending) whatever the thread count.
+  pair_scale.resize(ctx.neighbors.entries());
+  double* scale = pair_scale.data();
+  parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, scale); }, min_blocks);
+  const Vec3* position = ctx.state.position.data();
+  Vec3* force = ctx.state.force.data();
+  const std::uint32_t* indices = ctx.neighbors.indices().data();
+  const std::uint32_t* first = ctx.neighbors.partner_offsets().data();
+  const std::uint32_t* owners = ctx.neighbors.owners().data();
+  const std::uint32_t* partners = ctx.neighbors.partner_entries().data();
+  parallel_for_blocks(blocks, [&](std::size_t b) {  // flat over the block's partner entries, j ascending
+    const std::size_t j_begin = b * kRows, j_end = std::min(n, (b + 1) * kRows);
+    for (std::uint32_t m = first[j_begin]; m < first[j_end]; ++m) {
+      const std::uint32_t k = partners[m], j = indices[k];
+      force[j] -= ctx.box.min_image(position[owners[k]] - position[j]) * scale[k];
     }
-    buf.flush(force);
-  }, kParallelMin / static_cast<long long>(kRows));
+  }, min_blocks);
 }
 
 // Frictional: adds the shear spring (one per list entry, in `springs`) and the torques.

@@ -131,6 +131,9 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
     const Grid::Entry* packed = g.packed.data();
     const std::uint32_t* who = visit_.data() + g.first;
     const double cut0 = ri + skin_;
+    // Full lists keep every j != i, half lists only j > i.
+    const std::uint32_t self = static_cast<std::uint32_t>(i);
+    const bool keep_lower = kind_ == ListKind::full;
     for (int dz = 0; dz < count[2]; ++dz) {
       const int cz = wrap(lo[2] + dz, g.n[2]);
       for (int dy = 0; dy < count[1]; ++dy) {
@@ -147,7 +150,7 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
             const double cut = cut0 + packed[k].radius;
             const std::uint32_t j = who[k];
             dst[pos] = j;
-            pos += static_cast<std::size_t>((dot(d, d) < cut * cut) & (j != i));
+            pos += static_cast<std::size_t>((dot(d, d) < cut * cut) & ((j > self) | (keep_lower & (j < self))));
           }
         }
       }
@@ -188,17 +191,40 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   offsets_[0] = 0;
   for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
   indices_.resize(offsets_[n]);
+  owners_.resize(offsets_[n]);
   parallel_for(n, [&](std::size_t i) {
     const std::uint32_t* src = thread_rows_[row_thread_[i]].data() + row_start_[i];
     std::copy(src, src + (offsets_[i + 1] - offsets_[i]), indices_.begin() + offsets_[i]);
+    std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
   });
+  if (kind_ == ListKind::half) build_partners();
+  else {
+    partner_offsets_.clear();
+    partners_.clear();
+  }
   reference_position_ = state.position;
   reference_radius_ = state.radius;
   ++builds_;
 }
 
+// Counting sort of the entries by partner; rows are visited in order, so each partner's owners
+// ascend. Serial: it touches each entry twice, a small fraction of the scan that made them.
+void NeighborList::build_partners() {
+  const std::size_t n = offsets_.size() - 1;
+  partner_offsets_.assign(n + 1, 0);
+  for (std::uint32_t j : indices_) ++partner_offsets_[j + 1];
+  for (std::size_t j = 0; j < n; ++j) partner_offsets_[j + 1] += partner_offsets_[j];
+  partners_.resize(indices_.size());
+  std::vector<std::uint32_t>& next = row_start_;  // scratch: free once the rows are assembled
+  std::copy(partner_offsets_.begin(), partner_offsets_.end() - 1, next.begin());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
+      partners_[next[indices_[k]]++] = k;
+}
+
 std::size_t NeighborList::memory_bytes() const {
-  std::size_t b = (offsets_.capacity() + indices_.capacity() + row_start_.capacity() + visit_.capacity()) *
+  std::size_t b = (offsets_.capacity() + indices_.capacity() + owners_.capacity() + row_start_.capacity() + visit_.capacity() +
+                   partner_offsets_.capacity() + partners_.capacity()) *
                       sizeof(std::uint32_t) +
                   row_thread_.capacity() + reference_position_.capacity() * sizeof(Vec3) +
                   reference_radius_.capacity() * sizeof(double);

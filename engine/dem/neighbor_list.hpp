@@ -1,8 +1,13 @@
 #pragma once
 // Verlet neighbour list built from one cell grid per species.
 //
-// A full list: pair (i, j) appears in row i and in row j. Each particle then sums its own force
-// with no atomics and in a fixed order, so forces do not depend on the thread count.
+// Two kinds:
+// - full: pair (i, j) appears in row i and in row j. Each particle sums its own force with no
+//   atomics and in a fixed order. The frictional kernel needs it: each row keeps its own springs.
+// - half: pair (i, j) appears once, in row min(i, j), and the transposed index `partners(j)` names
+//   the entries k that hold j (their rows are owners()[k]). The frictionless kernel evaluates each pair once
+//   and hands the reaction to j through that index, again with no atomics and in a fixed order.
+// Either way forces do not depend on the thread count.
 //
 // Pair (i, j) is listed when |x_i - x_j| < r_i + r_j + skin at build time. The list stays valid
 // while max_i (|x_i - x_i,0| + (r_i - r_i,0)) < skin / 2: growth counts like displacement.
@@ -23,11 +28,14 @@
 
 namespace vem::dem {
 
+enum class ListKind : std::uint8_t { full, half };
+
 class NeighborList {
  public:
-  explicit NeighborList(double skin = 0.0) : skin_(skin) {}
+  explicit NeighborList(double skin = 0.0, ListKind kind = ListKind::full) : skin_(skin), kind_(kind) {}
 
   double skin() const { return skin_; }
+  ListKind kind() const { return kind_; }
   void set_skin(double skin) { skin_ = skin; }
 
   void build(const ParticleState& state, const PeriodicBox& box);
@@ -41,6 +49,15 @@ class NeighborList {
   }
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& indices() const { return indices_; }
+  // The row of each entry: lets a kernel walk a block's entries as one flat loop.
+  const std::vector<std::uint32_t>& owners() const { return owners_; }
+  const std::vector<std::uint32_t>& partner_offsets() const { return partner_offsets_; }
+  const std::vector<std::uint32_t>& partner_entries() const { return partners_; }
+  // Half lists: the entries of other rows that hold particle j, owners ascending (empty for full lists).
+  std::span<const std::uint32_t> partners(std::size_t j) const {
+    if (kind_ != ListKind::half) return {};
+    return {partners_.data() + partner_offsets_[j], partners_.data() + partner_offsets_[j + 1]};
+  }
   std::size_t entries() const { return indices_.size(); }
   std::size_t builds() const { return builds_; }
   std::size_t memory_bytes() const;  // heap held by the list and its grids
@@ -66,8 +83,10 @@ class NeighborList {
   // Appends row i to out at pos (growing out as needed); returns the new end.
   std::size_t scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
                        std::vector<std::uint32_t>& out, std::size_t pos) const;
+  void build_partners();
 
   double skin_;
+  ListKind kind_;
   std::vector<Grid> grids_;
   std::vector<std::vector<std::uint32_t>> thread_rows_;
   std::vector<std::uint32_t> visit_;      // particle indices, grid by grid, cell by cell, ascending in a cell
@@ -75,6 +94,9 @@ class NeighborList {
   std::vector<std::uint8_t> row_thread_;  // the thread that scanned row i
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> indices_;
+  std::vector<std::uint32_t> owners_;
+  std::vector<std::uint32_t> partner_offsets_;  // half lists: size n + 1, into partners_
+  std::vector<std::uint32_t> partners_;          // entries, grouped by partner
   std::vector<Vec3> reference_position_;
   std::vector<double> reference_radius_;
   std::size_t builds_ = 0;

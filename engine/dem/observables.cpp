@@ -20,26 +20,32 @@ double lens_volume(double a, double b, double d) {
 }
 
 
-// The system's own list when it is current, else a fresh one (skin 0) in `fallback`.
-const NeighborList& contact_list(const System& system, NeighborList& fallback) {
-  if (system.neighbors_current()) return system.neighbors();
+// The system's own list when it is current (and full, if `need_full`), else a fresh one
+// (skin 0, full) in `fallback`.
+const NeighborList& contact_list(const System& system, NeighborList& fallback, bool need_full = false) {
+  if (system.neighbors_current() && !(need_full && system.neighbors().kind() != ListKind::full))
+    return system.neighbors();
   fallback.build(system.state(), system.box());
   return fallback;
 }
 
-// Calls on(i, j, d, r, overlap, k_n) for every ordered pair (i, j) in contact, rows in order.
+// Calls on(i, j, d, r, overlap, k_n) for every ordered pair (i, j) in contact: rows in order, and
+// with a half list each pair's reverse (j, i, -d) right after it.
 template <class OnContact>
 void walk_contacts(const System& system, const NeighborList& list, OnContact&& on) {
   const ParticleState& s = system.state();
   const PeriodicBox& box = system.box();
   const PairTable& pairs = system.pairs();
+  const bool half = list.kind() == ListKind::half;
   for (std::size_t i = 0; i < s.size(); ++i)
     for (std::uint32_t j : list.neighbors(i)) {
       const Vec3 d = box.min_image(s.position[i] - s.position[j]);
       const double r = norm(d);
       const double overlap = s.radius[i] + s.radius[j] - r;
       if (!(overlap > 0.0) || r == 0.0) continue;
-      on(i, j, d, r, overlap, pairs.k_n(s.species[i], s.species[j]));
+      const double k = pairs.k_n(s.species[i], s.species[j]);
+      on(i, j, d, r, overlap, k);
+      if (half) on(j, i, d * -1.0, r, overlap, k);
     }
 }
 
@@ -50,30 +56,26 @@ RelaxationMetrics relaxation_metrics(const System& system) {
   const NeighborList& list = contact_list(system, fallback);
   RelaxationMetrics out;
   const std::size_t n = system.state().size();
-  double sum_force = 0.0, sum_net = 0.0;
-  std::size_t with_contacts = 0, current = n;
-  Vec3 net{};
-  auto close_row = [&] {
-    if (current < n) {
-      ++with_contacts;
-      sum_net += norm(net);
-    }
-  };
+  double sum_force = 0.0;
+  std::vector<Vec3> net(n);
+  std::vector<char> touched(n, 0);
   walk_contacts(system, list, [&](std::size_t i, std::uint32_t j, const Vec3& d, double r, double overlap, double k) {
-    if (i != current) {
-      close_row();
-      current = i;
-      net = Vec3{};
-    }
     const double fn = LinearNormal::force(k, overlap);
-    net += d * (fn / r);
+    net[i] += d * (fn / r);
+    touched[i] = 1;
     if (j < i) return;
     ++out.contacts;
     out.max_overlap = std::max(out.max_overlap, overlap);
     out.strain_energy += LinearNormal::energy(k, overlap);
     sum_force += fn;
   });
-  close_row();
+  double sum_net = 0.0;
+  std::size_t with_contacts = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (touched[i]) {
+      ++with_contacts;
+      sum_net += norm(net[i]);
+    }
   if (out.contacts > 0 && sum_force > 0.0)
     out.unbalanced_force_ratio = (sum_net / static_cast<double>(with_contacts)) /
                                  (sum_force / static_cast<double>(out.contacts));
@@ -86,7 +88,7 @@ ContactSummary summarize_contacts(const System& system) {
   const std::size_t n = s.size();
   const std::size_t ns = system.pairs().species_count();
   NeighborList fallback(0.0);
-  const NeighborList& list = contact_list(system, fallback);
+  const NeighborList& list = contact_list(system, fallback, /*need_full=*/true);  // the rattler peel walks rows
 
   ContactSummary out;
   out.contacts_per_pair.assign(ns * ns, 0);

@@ -35,8 +35,8 @@ struct ContactSummary {
 
 ContactSummary summarize_contacts(const System& system);
 
-// The few numbers a relaxation's stop rule needs, computed without allocating a new list when the
-// system's Verlet list is current (cheap enough to call every few steps).
+// The few numbers a relaxation's stop rule needs, computed without building a new list when the
+// system's Verlet list is current, full or half (cheap enough to call every few steps).
 struct RelaxationMetrics {
   std::size_t contacts = 0;
   double max_overlap = 0.0;             // m

@@ -23,6 +23,16 @@ void parallel_for(std::size_t n, Body&& body, long long min_parallel = kParallel
   for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
 }
 
+// body(b) for blocks b in [0, blocks) whose costs differ (a half list puts every S-V pair in the
+// rows of the lower-numbered species): blocks go to whichever thread is free. Each block writes
+// only its own particles, so the result does not depend on which thread ran it.
+template <class Body>
+void parallel_for_blocks(std::size_t blocks, Body&& body, long long min_parallel) {
+  const long long count = static_cast<long long>(blocks);
+#pragma omp parallel for schedule(dynamic, 2) if (count >= min_parallel)
+  for (long long b = 0; b < count; ++b) body(static_cast<std::size_t>(b));
+}
+
 // Reduces block(begin, end) -> T over fixed blocks; T needs `T += T`. `partial` is scratch kept
 // by the caller so that a per-step reduction allocates nothing once warm.
 template <class T, class Block>

@@ -73,7 +73,7 @@ class StepperImpl final : public Stepper {
     for (std::uint64_t n = 0; n < steps; ++n, ++done) {
       if (stale_ || ctx.neighbors.needs_rebuild(ctx.state, ctx.box)) rebuild(ctx);
       if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
-      else compute_forces(ctx, Shear{});
+      else compute_forces(ctx, Shear{}, pair_scale_);
       ke = integrate(ctx, damping_, scratch_);
       if (!(ke <= max_kinetic_energy)) {  // also catches NaN
         ++done;
@@ -121,6 +121,7 @@ class StepperImpl final : public Stepper {
   std::vector<SpringRecord> pending_;
   bool have_pending_ = false;
   std::vector<double> scratch_;
+  std::vector<double> pair_scale_;  // half list: one force scale per entry
 };
 
 template <class Shear>

@@ -9,7 +9,8 @@ namespace vem::dem {
 
 System::System(EngineConfig config, ParticleState initial)
     : config_(std::move(config)), pairs_(config_.species), state_(std::move(initial)),
-      neighbors_(config_.skin) {
+      // Frictional rows keep their own springs (full list); frictionless pairs are evaluated once.
+      neighbors_(config_.skin, pairs_.frictional() ? ListKind::full : ListKind::half) {
   const std::size_t n = state_.position.size();
   if (state_.radius.size() != n || state_.species.size() != n)
     throw EngineError("System: position, radius and species arrays differ in length");

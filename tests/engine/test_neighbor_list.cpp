@@ -26,9 +26,53 @@ struct TrajectoryStats {
   std::size_t growths = 0;
 };
 
-bool listed(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
+bool in_row(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
   const auto row = list.neighbors(i);
   return std::find(row.begin(), row.end(), j) != row.end();
+}
+
+// Pair (i, j) is listed: in both rows of a full list; in row min(i, j) of a half list, and then
+// the transposed index of max(i, j) names that entry.
+bool listed(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
+  if (list.kind() == ListKind::full) return in_row(list, i, j) && in_row(list, j, i);
+  const std::uint32_t lo = std::min(i, j), hi = std::max(i, j);
+  if (in_row(list, hi, lo) || !in_row(list, lo, hi)) return false;
+  for (std::uint32_t k : list.partners(hi))
+    if (list.owners()[k] == lo && list.indices()[k] == hi) return true;
+  return false;
+}
+
+// The list has no self entries or duplicates; a full list is symmetric; a half list holds only
+// j > i and its transposed index lists every entry once, under its partner, owners ascending.
+void expect_well_formed(const NeighborList& list) {
+  std::size_t partner_entries = 0;
+  ASSERT_EQ(list.owners().size(), list.entries());
+  for (std::uint32_t i = 0; i < list.particle_count(); ++i) {
+    for (std::uint32_t k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k) EXPECT_EQ(list.owners()[k], i);
+    auto row = std::vector<std::uint32_t>(list.neighbors(i).begin(), list.neighbors(i).end());
+    std::sort(row.begin(), row.end());
+    EXPECT_EQ(std::adjacent_find(row.begin(), row.end()), row.end()) << "duplicate in row " << i;
+    for (std::uint32_t j : row) {
+      EXPECT_NE(j, i);
+      if (list.kind() == ListKind::full) {
+        EXPECT_TRUE(in_row(list, j, i)) << i << "-" << j;
+      } else {
+        EXPECT_GT(j, i);
+      }
+    }
+    const auto partners = list.partners(i);
+    partner_entries += partners.size();
+    for (std::size_t m = 0; m < partners.size(); ++m) {
+      const std::uint32_t k = partners[m], owner = list.owners()[k];
+      EXPECT_EQ(list.indices()[k], i);
+      EXPECT_GE(k, list.offsets()[owner]);
+      EXPECT_LT(k, list.offsets()[owner + 1]);
+      if (m > 0) {
+        EXPECT_LT(list.owners()[partners[m - 1]], owner);
+      }
+    }
+  }
+  EXPECT_EQ(partner_entries, list.kind() == ListKind::half ? list.entries() : 0u);
 }
 
 TrajectoryStats run_against_brute_force(System& sys, std::size_t steps, std::size_t every,
@@ -61,27 +105,19 @@ TrajectoryStats run_against_brute_force(System& sys, std::size_t steps, std::siz
                       << ": engine (" << f[i].x << "," << f[i].y << "," << f[i].z << ") brute ("
                       << bf.force[i].x << "," << bf.force[i].y << "," << bf.force[i].z << ")";
     }
-    // Every pair in contact at x(n) is in the list used for step n, in both rows.
+    // Every pair in contact at x(n) is in the list used for step n.
     const NeighborList& list = sys.neighbors();
     for (const auto& [i, j] : bf.contact_pairs)
-      if (!(listed(list, i, j) && listed(list, j, i)) && list_failures++ < 5)
+      if (!listed(list, i, j) && list_failures++ < 5)
         ADD_FAILURE() << "step " << step << ": contact " << i << "-" << j << " missing from the list";
     for (std::size_t k = 0; k < bf.contacts_per_pair.size(); ++k)
       stats.contacts_per_pair[k] += bf.contacts_per_pair[k];
   }
   EXPECT_EQ(force_failures, 0u);
   EXPECT_EQ(list_failures, 0u);
-  // The list is a full, symmetric list without self entries or duplicates.
-  const NeighborList& list = sys.neighbors();
-  for (std::uint32_t i = 0; i < list.particle_count(); ++i) {
-    auto row = std::vector<std::uint32_t>(list.neighbors(i).begin(), list.neighbors(i).end());
-    std::sort(row.begin(), row.end());
-    EXPECT_EQ(std::adjacent_find(row.begin(), row.end()), row.end()) << "duplicate in row " << i;
-    for (std::uint32_t j : row) {
-      EXPECT_NE(j, i);
-      EXPECT_TRUE(listed(list, j, i)) << i << "-" << j;
-    }
-  }
+  // Frictionless scenes run on a half list.
+  EXPECT_EQ(sys.neighbors().kind(), sys.frictional() ? ListKind::full : ListKind::half);
+  expect_well_formed(sys.neighbors());
   stats.builds = sys.neighbors().builds();
   return stats;
 }
@@ -134,7 +170,9 @@ TEST(NeighborList, MatchesBruteForceAtRatio3to1WithGrowth) {
   EXPECT_GT(s.contacts_per_pair[1 * 2 + 1], 0u);
 }
 
-TEST(NeighborList, ListsEveryPairWithinCutoffAtBuild) {
+class ListKinds : public ::testing::TestWithParam<ListKind> {};
+
+TEST_P(ListKinds, ListsEveryPairWithinCutoffAtBuild) {
   // Directly on NeighborList: after build, (i, j) is listed iff |d| < r_i + r_j + skin, and
   // needs_rebuild trips exactly when displacement plus growth reaches skin / 2.
   const PeriodicBox box = PeriodicBox::cube(10.0);
@@ -142,22 +180,22 @@ TEST(NeighborList, ListsEveryPairWithinCutoffAtBuild) {
   ParticleState st = test::random_scene(rng, box, {{0, 0.4, 200}, {1, 0.05, 300}, {2, 1.2, 4}}, 0.0, 0.0);
   for (std::size_t i = 0; i < st.size(); ++i) st.force.push_back({});
   const double skin = 0.15;
-  NeighborList list(skin);
+  NeighborList list(skin, GetParam());
   EXPECT_TRUE(list.needs_rebuild(st, box));
   list.build(st, box);
   EXPECT_FALSE(list.needs_rebuild(st, box));
-  std::size_t listed_pairs = 0;
+  std::size_t inside_pairs = 0;
   for (std::uint32_t i = 0; i < st.size(); ++i)
-    for (std::uint32_t j = 0; j < st.size(); ++j) {
-      if (i == j) continue;
+    for (std::uint32_t j = i + 1; j < st.size(); ++j) {
       const Vec3 d = test::nearest_image(st.position[i] - st.position[j], box.edges());
       const double cut = st.radius[i] + st.radius[j] + skin;
       const bool inside = dot(d, d) < cut * cut;
       EXPECT_EQ(listed(list, i, j), inside) << i << "-" << j;
-      listed_pairs += inside;
+      inside_pairs += inside;
     }
-  EXPECT_EQ(list.entries(), listed_pairs);
-  EXPECT_GT(listed_pairs, 200u);
+  EXPECT_EQ(list.entries(), GetParam() == ListKind::full ? 2 * inside_pairs : inside_pairs);
+  EXPECT_GT(inside_pairs, 100u);
+  expect_well_formed(list);
   // Displacement just under skin/2 keeps the list; displacement + growth reaching it does not.
   ParticleState moved = st;
   moved.position[3] = box.wrap(moved.position[3] + Vec3{0.0, 0.0749, 0.0});
@@ -171,6 +209,9 @@ TEST(NeighborList, ListsEveryPairWithinCutoffAtBuild) {
   across.position[0] = {0.05, 5, 5};  // moved 0.06 through the face
   EXPECT_FALSE(list.needs_rebuild(across, box));
 }
+
+INSTANTIATE_TEST_SUITE_P(FullAndHalf, ListKinds, ::testing::Values(ListKind::full, ListKind::half),
+                         [](const auto& info) { return info.param == ListKind::full ? "full" : "half"; });
 
 }  // namespace
 }  // namespace vem::dem

@@ -212,6 +212,30 @@ std::vector<std::size_t> brute_counts(const std::vector<Vec3>& pos, const std::v
   return count;
 }
 
+TEST(Observables, RelaxationMetricsFromTheSystemListMatchAFreshFullList) {
+  // relaxation_metrics walks the system's own list when it is current: a half list for
+  // frictionless scenes (each pair once, the reaction handed back), a full one for frictional
+  // scenes. summarize_contacts always walks a full list. Both must see the same contacts.
+  for (const double mu : {0.0, 0.5}) {
+    const std::vector<Species> sp = {{"a", 1000.0, 3e5, mu > 0 ? 1e5 : 0.0, mu}, {"b", 2000.0, 1e5, mu > 0 ? 3e4 : 0.0, mu}};
+    const auto cfg = make_config(sp, PeriodicBox::cube(9.0), 0.3, DampingKind::none, 0, 0.3);
+    Random rng(4242);
+    ParticleState st = test::random_scene(rng, cfg.box, {{0, 1.0, 40}, {1, 0.6, 60}}, 0.9, 0.0);
+    System sys(cfg, st);
+    sys.advance(1);
+    ASSERT_TRUE(sys.neighbors_current());
+    EXPECT_EQ(sys.neighbors().kind(), mu > 0 ? ListKind::full : ListKind::half);
+    const RelaxationMetrics m = relaxation_metrics(sys);
+    const ContactSummary c = summarize_contacts(sys);
+    EXPECT_GT(m.contacts, 20u) << "mu " << mu;
+    EXPECT_EQ(m.contacts, c.contacts) << "mu " << mu;
+    EXPECT_EQ(m.max_overlap, c.max_overlap) << "mu " << mu;
+    EXPECT_NEAR(m.strain_energy, c.strain_energy, 1e-12 * c.strain_energy) << "mu " << mu;
+    EXPECT_NEAR(m.unbalanced_force_ratio, c.unbalanced_force_ratio, 1e-12) << "mu " << mu;
+    EXPECT_GT(m.unbalanced_force_ratio, 0.0) << "mu " << mu;
+  }
+}
+
 TEST(Observables, CoordinationNumberHandPairsAtThreshold) {
   // distance D = (1 + eps) 2 r_S with r_S = 1, eps = 0.1. Pairs at D (1 - 1e-9) count, at
   // D (1 + 1e-9) do not, in the interior and through a face, an edge and a corner; positions may

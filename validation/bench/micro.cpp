@@ -58,23 +58,28 @@ void BM_Step(benchmark::State& state) {
       static_cast<double>(sys.neighbors().entries()) / static_cast<double>(state.range(0));
 }
 
+ListKind list_kind(long long arg) { return arg != 0 ? ListKind::half : ListKind::full; }
+
 // range(1): 1 for particles in Morton order (as the protocol places them), 0 for random order.
+// range(2): 1 for a half list (the engine's frictionless path), 0 for a full list.
 void BM_ForceKernel(benchmark::State& state) {
   System sys = make_system(static_cast<std::size_t>(state.range(0)), state.range(1) != 0);
   ParticleState st = sys.state();
-  NeighborList list(sys.config().skin);
+  NeighborList list(sys.config().skin, list_kind(state.range(2)));
   list.build(st, sys.box());
   StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
+  std::vector<double> pair_scale;
   for (auto _ : state) {
-    compute_forces(ctx, NoShear{});
+    compute_forces(ctx, NoShear{}, pair_scale);
     benchmark::DoNotOptimize(st.force.data());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+// range(1) as BM_ForceKernel's range(2).
 void BM_NeighborBuild(benchmark::State& state) {
   System sys = make_system(static_cast<std::size_t>(state.range(0)));
-  NeighborList list(sys.config().skin);
+  NeighborList list(sys.config().skin, list_kind(state.range(1)));
   for (auto _ : state) {
     list.build(sys.state(), sys.box());
     benchmark::DoNotOptimize(list.indices().data());
@@ -103,8 +108,8 @@ void BM_CoordinationNumber(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Step)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ForceKernel)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}})->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_NeighborBuild)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ForceKernel)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NeighborBuild)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Integrator)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CoordinationNumber)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -107,7 +107,10 @@ int run(const BenchArgs& a, const std::string& command_line) {
       smp.rate.push_back(static_cast<double>(sys.state().size()) * static_cast<double>(a.steps) / wall);
       smp.rebuilds_per_1000 = 1000.0 * static_cast<double>(sys.neighbors().builds() - builds0) / static_cast<double>(a.steps);
       smp.bytes_per_particle = static_cast<double>(sys.memory_bytes()) / static_cast<double>(sys.state().size());
-      smp.contacts_per_particle = static_cast<double>(sys.neighbors().entries()) / static_cast<double>(sys.state().size());
+      // Pairs, not entries: a full list holds each pair twice, a half list once.
+      const double per_pair = sys.neighbors().kind() == vem::dem::ListKind::full ? 2.0 : 1.0;
+      smp.contacts_per_particle =
+          static_cast<double>(sys.neighbors().entries()) / per_pair / static_cast<double>(sys.state().size());
       std::cerr << "rep " << rep + 1 << "/" << a.reps << " " << smp.state << " " << smp.damping << " " << smp.threads
                 << " thread(s): " << smp.rate.back() / 1e6 << " M particle-steps/s\n";
     }
@@ -123,11 +126,11 @@ int run(const BenchArgs& a, const std::string& command_line) {
      << ", Phi_S 0.4, the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
      << scene.skin << " r_S; " << a.steps << " timed steps after 200 warm-up steps, " << a.reps
      << " repetitions interleaved\n\n"
-     << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | list entries / particle | rebuilds / 1000 steps | bytes / particle |\n"
+     << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | listed pairs / particle | rebuilds / 1000 steps | bytes / particle |\n"
      << "|---|---|---|---|---|---|---|---|---|---|\n";
   std::ofstream csv_dummy;
   std::ostringstream csv;
-  csv << "code,state,damping,threads,median,min,max,entries_per_particle,rebuilds_per_1000,bytes_per_particle\n";
+  csv << "code,state,damping,threads,median,min,max,listed_pairs_per_particle,rebuilds_per_1000,bytes_per_particle\n";
   char line[256];
   for (const auto& s : samples) {
     const double med = median(s.rate) / 1e6, lo = *std::min_element(s.rate.begin(), s.rate.end()) / 1e6,
