@@ -34,7 +34,7 @@ series BM_NeighborBuild /1 > "$tmp/build"
 series BM_NeighborBuild /0 > "$tmp/build_full"
 series BM_Integrator "" > "$tmp/integrate"
 series BM_CoordinationNumber "" > "$tmp/cn"
-for term in "svg size 720,480" "pngcairo size 720,480"; do
+for term in "svg size 720,560" "pngcairo size 720,560"; do
   ext=${term%% *}; ext=${ext/pngcairo/png}
   gnuplot <<GP
 set terminal $term
@@ -42,7 +42,7 @@ set output '$out/scaling.$ext'
 set logscale xy
 set xlabel 'particles N'
 set ylabel 'ns per particle (one thread)'
-set key top left
+set key below
 set xrange [500:2e6]
 set yrange [5:3000]
 set title 'Kernels against N, one thread (flat = linear cost)'
