@@ -95,7 +95,7 @@ inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_
     parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, nullptr); }, min_blocks);
     return;
   }
-  // Half list. Pass 1: each pair once, in the row of its lower index. Pass 2: particle j takes
+  // Half list. Pass 1: each pair once, in the row that holds it. Pass 2: particle j takes
   // the reaction -d s of every pair that row i holds, d recomputed from the same operands, so it
   // is the exact negative of i's term (Newton's third law to the last bit). Each particle's sum
   // runs in a fixed order (own row, then owners ascending) whatever the thread count.

@@ -90,71 +90,102 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
   }
 }
 
+// Which pairs row i keeps from grid b (species of i: a):
+// - full list: every j != i, over the whole stencil;
+// - half list, b < a: none (row j of species b keeps the pair);
+// - half list, b > a: every candidate, over the whole stencil;
+// - half list, b == a: the forward half of the stencil (offsets (dz, dy, dx) after (0, 0, 0) in
+//   that order) plus the home cell's j > i. Each pair is then found once, from one side. When
+//   the stencil wraps onto itself in some dimension the offsets are not unique, and the rule is
+//   j > i over the whole (wrapped) stencil instead.
 std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
                                    std::vector<std::uint32_t>& out, std::size_t pos) const {
   const Vec3 xi = state.position[i];
   const double ri = state.radius[i];
-  const double r_max_a = grids_[state.species[i]].r_max;
-  for (const Grid& g : grids_) {
+  const std::uint8_t a = state.species[i];
+  const double r_max_a = grids_[a].r_max;
+  const std::uint32_t self = static_cast<std::uint32_t>(i);
+  const double cut0 = ri + skin_;
+  constexpr std::uint32_t kNever = 0xffffffffu;
+  // Appends the kept candidates of packed[begin, end): within the cut, and either at or after
+  // `free_from` or allowed by index (j > i, or j < i when `keep_lower`). Branch-free: every
+  // candidate is written, the cursor advances for those kept.
+  auto scan_run = [&](const Grid& g, std::uint32_t begin, std::uint32_t end, std::uint32_t free_from,
+                      bool keep_lower) {
+    if (pos + (end - begin) > out.size()) out.resize(2 * (pos + (end - begin)) + 64);
+    std::uint32_t* dst = out.data();
+    const Grid::Entry* packed = g.packed.data();
+    const std::uint32_t* who = visit_.data() + g.first;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      const Vec3 d = box.min_image(xi - packed[k].position);
+      const double cut = cut0 + packed[k].radius;
+      const std::uint32_t j = who[k];
+      dst[pos] = j;
+      pos += static_cast<std::size_t>((dot(d, d) < cut * cut) &
+                                      ((k >= free_from) | (j > self) | (keep_lower & (j < self))));
+    }
+  };
+  // One (y, z) row of cells, x from home_x + dx_lo to home_x + dx_hi (wrapped): one or two
+  // contiguous runs, since a row's cells are adjacent in memory.
+  auto scan_x = [&](const Grid& g, std::size_t row, int x_lo, int x_count, std::uint32_t first_run_free,
+                    bool keep_lower) {
+    const int nx = g.n[0];
+    if (x_lo < 0) {
+      scan_run(g, g.start[row + static_cast<std::size_t>(x_lo + nx)], g.start[row + nx], kNever == first_run_free ? kNever : 0, keep_lower);
+      scan_run(g, g.start[row], g.start[row + static_cast<std::size_t>(x_lo + x_count)], first_run_free, keep_lower);
+    } else if (x_lo + x_count > nx) {
+      scan_run(g, g.start[row + static_cast<std::size_t>(x_lo)], g.start[row + nx], first_run_free, keep_lower);
+      scan_run(g, g.start[row], g.start[row + static_cast<std::size_t>(x_lo + x_count - nx)],
+               kNever == first_run_free ? kNever : 0, keep_lower);
+    } else {
+      scan_run(g, g.start[row + static_cast<std::size_t>(x_lo)], g.start[row + static_cast<std::size_t>(x_lo + x_count)],
+               first_run_free, keep_lower);
+    }
+  };
+  auto wrap = [](int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); };
+  for (std::size_t b = 0; b < grids_.size(); ++b) {
+    const Grid& g = grids_[b];
     if (g.count == 0) continue;
+    const bool full = kind_ == ListKind::full;
+    if (!full && b < a) continue;
     const double reach = r_max_a + g.r_max + skin_;
     const int home[3] = {cell_index_1d(xi.x, g.cell[0], g.n[0]),
                          cell_index_1d(xi.y, g.cell[1], g.n[1]),
                          cell_index_1d(xi.z, g.cell[2], g.n[2])};
     // Cells to visit per dimension: the stencil, or the whole row when the stencil wraps onto itself.
-    int lo[3], count[3];
+    int w[3], lo[3], count[3];
+    bool wraps = false;
     for (int d = 0; d < 3; ++d) {
-      const int w = static_cast<int>(std::ceil(reach / g.cell[d]));
-      if (2 * w + 1 >= g.n[d]) {
+      w[d] = static_cast<int>(std::ceil(reach / g.cell[d]));
+      if (2 * w[d] + 1 >= g.n[d]) {
         lo[d] = 0;
         count[d] = g.n[d];
+        wraps = true;
       } else {
-        lo[d] = home[d] - w;
-        count[d] = 2 * w + 1;
+        lo[d] = home[d] - w[d];
+        count[d] = 2 * w[d] + 1;
       }
     }
-    // Along x the stencil's cells are adjacent in memory: one or two contiguous runs of
-    // candidates per (y, z) row instead of one loop per cell (cells hold about one particle).
-    int run_lo[2], run_hi[2], runs = 1;
-    if (lo[0] < 0) {
-      run_lo[0] = lo[0] + g.n[0], run_hi[0] = g.n[0];
-      run_lo[1] = 0, run_hi[1] = lo[0] + count[0];
-      runs = 2;
-    } else if (lo[0] + count[0] > g.n[0]) {
-      run_lo[0] = lo[0], run_hi[0] = g.n[0];
-      run_lo[1] = 0, run_hi[1] = lo[0] + count[0] - g.n[0];
-      runs = 2;
-    } else {
-      run_lo[0] = lo[0], run_hi[0] = lo[0] + count[0];
+    const std::size_t ny = static_cast<std::size_t>(g.n[1]), nx = static_cast<std::size_t>(g.n[0]);
+    auto row_of = [&](int cz, int cy) { return (static_cast<std::size_t>(cz) * ny + static_cast<std::size_t>(cy)) * nx; };
+    if (full || b > a || wraps) {
+      // Whole stencil: full lists keep j != i; half lists keep every j of a later species, or
+      // j > i of their own.
+      const std::uint32_t free_from = (!full && b > a) ? 0u : kNever;
+      for (int dz = 0; dz < count[2]; ++dz)
+        for (int dy = 0; dy < count[1]; ++dy)
+          scan_x(g, row_of(wrap(lo[2] + dz, g.n[2]), wrap(lo[1] + dy, g.n[1])), lo[0], count[0], free_from, full);
+      continue;
     }
-    auto wrap = [](int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); };
-    const Grid::Entry* packed = g.packed.data();
-    const std::uint32_t* who = visit_.data() + g.first;
-    const double cut0 = ri + skin_;
-    // Full lists keep every j != i, half lists only j > i.
-    const std::uint32_t self = static_cast<std::uint32_t>(i);
-    const bool keep_lower = kind_ == ListKind::full;
-    for (int dz = 0; dz < count[2]; ++dz) {
-      const int cz = wrap(lo[2] + dz, g.n[2]);
-      for (int dy = 0; dy < count[1]; ++dy) {
-        const int cy = wrap(lo[1] + dy, g.n[1]);
-        const std::size_t row = (static_cast<std::size_t>(cz) * g.n[1] + cy) * g.n[0];
-        for (int r = 0; r < runs; ++r) {
-          const std::uint32_t begin = g.start[row + static_cast<std::size_t>(run_lo[r])];
-          const std::uint32_t end = g.start[row + static_cast<std::size_t>(run_hi[r])];
-          if (pos + (end - begin) > out.size()) out.resize(2 * (pos + (end - begin)) + 64);
-          std::uint32_t* dst = out.data();
-          // Branch-free append: write every candidate, keep it by advancing the cursor.
-          for (std::uint32_t k = begin; k < end; ++k) {
-            const Vec3 d = box.min_image(xi - packed[k].position);
-            const double cut = cut0 + packed[k].radius;
-            const std::uint32_t j = who[k];
-            dst[pos] = j;
-            pos += static_cast<std::size_t>((dot(d, d) < cut * cut) & ((j > self) | (keep_lower & (j < self))));
-          }
-        }
+    // Half stencil of the particle's own grid.
+    for (int dz = 0; dz <= w[2]; ++dz)
+      for (int dy = dz == 0 ? 0 : -w[1]; dy <= w[1]; ++dy) {
+        const std::size_t row = row_of(wrap(home[2] + dz, g.n[2]), wrap(home[1] + dy, g.n[1]));
+        if (dz == 0 && dy == 0)  // home cell (j > i), then the cells after it (all)
+          scan_x(g, row, home[0], w[0] + 1, g.start[row + static_cast<std::size_t>(home[0]) + 1], false);
+        else
+          scan_x(g, row, home[0] - w[0], 2 * w[0] + 1, 0u, false);
       }
-    }
   }
   return pos;
 }

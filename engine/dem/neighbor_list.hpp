@@ -4,8 +4,8 @@
 // Two kinds:
 // - full: pair (i, j) appears in row i and in row j. Each particle sums its own force with no
 //   atomics and in a fixed order. The frictional kernel needs it: each row keeps its own springs.
-// - half: pair (i, j) appears once, in row min(i, j), and the transposed index `partners(j)` names
-//   the entries k that hold j (their rows are owners()[k]). The frictionless kernel evaluates each pair once
+// - half: pair (i, j) appears once, in one of the two rows (the half stencil: see scan_row), and
+//   the transposed index `partners(j)` names the entries k that hold j (their rows are owners()[k]). The frictionless kernel evaluates each pair once
 //   and hands the reaction to j through that index, again with no atomics and in a fixed order.
 // Either way forces do not depend on the thread count.
 //

@@ -31,19 +31,20 @@ bool in_row(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
   return std::find(row.begin(), row.end(), j) != row.end();
 }
 
-// Pair (i, j) is listed: in both rows of a full list; in row min(i, j) of a half list, and then
-// the transposed index of max(i, j) names that entry.
+// Pair (i, j) is listed: in both rows of a full list; in exactly one row of a half list, and then
+// the transposed index of the other particle names that entry.
 bool listed(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
   if (list.kind() == ListKind::full) return in_row(list, i, j) && in_row(list, j, i);
-  const std::uint32_t lo = std::min(i, j), hi = std::max(i, j);
-  if (in_row(list, hi, lo) || !in_row(list, lo, hi)) return false;
-  for (std::uint32_t k : list.partners(hi))
-    if (list.owners()[k] == lo && list.indices()[k] == hi) return true;
+  if (in_row(list, i, j) == in_row(list, j, i)) return false;
+  const std::uint32_t owner = in_row(list, i, j) ? i : j, partner = owner == i ? j : i;
+  for (std::uint32_t k : list.partners(partner))
+    if (list.owners()[k] == owner && list.indices()[k] == partner) return true;
   return false;
 }
 
-// The list has no self entries or duplicates; a full list is symmetric; a half list holds only
-// j > i and its transposed index lists every entry once, under its partner, owners ascending.
+// The list has no self entries or duplicates; a full list is symmetric; a half list holds each
+// pair in one row only and its transposed index lists every entry once, under its partner,
+// owners ascending.
 void expect_well_formed(const NeighborList& list) {
   std::size_t partner_entries = 0;
   ASSERT_EQ(list.owners().size(), list.entries());
@@ -57,7 +58,7 @@ void expect_well_formed(const NeighborList& list) {
       if (list.kind() == ListKind::full) {
         EXPECT_TRUE(in_row(list, j, i)) << i << "-" << j;
       } else {
-        EXPECT_GT(j, i);
+        EXPECT_FALSE(in_row(list, j, i)) << i << "-" << j << " listed twice";
       }
     }
     const auto partners = list.partners(i);

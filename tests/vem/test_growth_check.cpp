@@ -10,20 +10,27 @@
 using namespace vem::protocol;
 
 TEST(GrowthCheck, EngulfedSoftVoidsDoNotMakeTheStructureStressed) {
-  // Fig. 6's ci case k_nS 1e3, k_nV 0.1 (K_n 1e-4), seed 1: refused after growth while the check
-  // looked at every pair (largest overlap 0.013 r_S, unbalanced-force ratio 1).
-  const nlohmann::json j = {{"structural", {{"count", 400}, {"volume_fraction", 0.4}, {"k_n", 1e3}, {"k_s", 1e-2}}},
-                            {"voids", {{"count", 200}, {"k_n", 0.1}, {"k_s", 1e-5}}},
-                            {"expansion", {{"q_max", 0.011}, {"relaxation", {{"mode", "fixed"}, {"length", 10}}}}},
-                            {"record", {{"positions", false}, {"snapshots", {{"at_inflection", false}}}}},
-                            {"seed", 1}};
-  const Scene s = parse_scene(j, "engulfed.json").scene;
-  RunOptions o;
-  o.dir = ::testing::TempDir() + "/growth_engulfed";
-  o.force = true;
-  const RunResult res = run_scene(s, o);  // throws RunFailure if growth is refused
-  ASSERT_FALSE(res.curve.empty());
-  const CycleRecord& grown = res.curve.front();  // the state after growth
-  EXPECT_GT(grown.max_overlap_ratio, s.growth.relaxation.tol_delta) << "no void overlaps: not the engulfed case";
-  EXPECT_EQ(res.stop_reason, "q_max reached");
+  // Fig. 6's ci case k_nS 1e3, k_nV 0.1 (K_n 1e-4): refused after growth while the check looked
+  // at every pair (largest overlap 0.013 r_S, unbalanced-force ratio 1). Whether a void ends up
+  // engulfed depends on the trajectory, so three seeds run: every one must pass growth, and at
+  // least one must show the engulfed case (a void overlap above tol_delta), or the test proves
+  // nothing. (With the half-stencil list build, seeds 2 and 3 engulf and seed 1 does not.)
+  int engulfed = 0;
+  for (const int seed : {1, 2, 3}) {
+    const nlohmann::json j = {{"structural", {{"count", 400}, {"volume_fraction", 0.4}, {"k_n", 1e3}, {"k_s", 1e-2}}},
+                              {"voids", {{"count", 200}, {"k_n", 0.1}, {"k_s", 1e-5}}},
+                              {"expansion", {{"q_max", 0.011}, {"relaxation", {{"mode", "fixed"}, {"length", 10}}}}},
+                              {"record", {{"positions", false}, {"snapshots", {{"at_inflection", false}}}}},
+                              {"seed", seed}};
+    const Scene s = parse_scene(j, "engulfed.json").scene;
+    RunOptions o;
+    o.dir = ::testing::TempDir() + "/growth_engulfed_" + std::to_string(seed);
+    o.force = true;
+    const RunResult res = run_scene(s, o);  // throws RunFailure if growth is refused
+    ASSERT_FALSE(res.curve.empty());
+    const CycleRecord& grown = res.curve.front();  // the state after growth
+    engulfed += grown.max_overlap_ratio > s.growth.relaxation.tol_delta;
+    EXPECT_EQ(res.stop_reason, "q_max reached") << "seed " << seed;
+  }
+  EXPECT_GT(engulfed, 0) << "no seed left a void overlap above tol_delta: not the engulfed case";
 }
