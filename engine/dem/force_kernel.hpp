@@ -91,8 +91,17 @@ inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_
   const std::size_t n = ctx.state.size();
   const std::size_t blocks = (n + kRows - 1) / kRows;
   const long long min_blocks = kParallelMin / static_cast<long long>(kRows);
+  // A block's cost: its entries, plus a row's fixed work counted as one entry.
+  auto cost_of = [n](const std::vector<std::uint32_t>& first) {
+    return [&first, n](std::size_t b) {
+      const std::size_t i = std::min(n, b * kRows);
+      return static_cast<std::size_t>(first[i]) + i;
+    };
+  };
+  const auto rows_cost = cost_of(ctx.neighbors.offsets());
   if (ctx.neighbors.kind() == ListKind::full) {
-    parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, nullptr); }, min_blocks);
+    parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, nullptr); },
+                        rows_cost, min_blocks);
     return;
   }
   // Half list. Pass 1: each pair once, in the row that holds it. Pass 2: particle j takes
@@ -101,7 +110,8 @@ inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_
   // runs in a fixed order (own row, then owners ascending) whatever the thread count.
   pair_scale.resize(ctx.neighbors.entries());
   double* scale = pair_scale.data();
-  parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, scale); }, min_blocks);
+  parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, scale); },
+                      rows_cost, min_blocks);
   const Vec3* position = ctx.state.position.data();
   Vec3* force = ctx.state.force.data();
   const std::uint32_t* indices = ctx.neighbors.indices().data();
@@ -114,7 +124,7 @@ inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_
       const std::uint32_t k = partners[m], j = indices[k];
       force[j] -= ctx.box.min_image(position[owners[k]] - position[j]) * scale[k];
     }
-  }, min_blocks);
+  }, cost_of(ctx.neighbors.partner_offsets()), min_blocks);
 }
 
 // Frictional: adds the shear spring (one per list entry, in `springs`) and the torques.

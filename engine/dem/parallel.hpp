@@ -6,6 +6,10 @@
 #include <cstddef>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace vem::dem {
 
 inline constexpr std::size_t kReductionBlock = 1024;
@@ -24,13 +28,40 @@ void parallel_for(std::size_t n, Body&& body, long long min_parallel = kParallel
 }
 
 // body(b) for blocks b in [0, blocks) whose costs differ (a half list puts every S-V pair in the
-// rows of the lower-numbered species): blocks go to whichever thread is free. Each block writes
-// only its own particles, so the result does not depend on which thread ran it.
-template <class Body>
-void parallel_for_blocks(std::size_t blocks, Body&& body, long long min_parallel) {
+// rows of one species and their reactions in the other's): each thread takes one contiguous run
+// of blocks holding an equal share of the cost, so the particles a thread touches stay in its
+// cache from pass to pass. `cost_before(b)` is the cost of blocks [0, b), non-decreasing.
+// Each block writes only its own particles, so the result does not depend on the split.
+template <class Body, class CostBefore>
+void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_before, long long min_parallel) {
   const long long count = static_cast<long long>(blocks);
-#pragma omp parallel for schedule(dynamic, 2) if (count >= min_parallel)
-  for (long long b = 0; b < count; ++b) body(static_cast<std::size_t>(b));
+  if (count < min_parallel) {
+    for (std::size_t b = 0; b < blocks; ++b) body(b);
+    return;
+  }
+#pragma omp parallel
+  {
+    int t = 0, threads = 1;
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+    threads = omp_get_num_threads();
+#endif
+    const double total = static_cast<double>(cost_before(blocks));
+    // First block whose cost-before reaches share * total (binary search).
+    auto first_at = [&](int share) {
+      const double target = total * share / threads;
+      std::size_t lo = 0, hi = blocks;
+      while (lo < hi) {
+        const std::size_t mid = lo + (hi - lo) / 2;
+        if (static_cast<double>(cost_before(mid)) < target) lo = mid + 1;
+        else hi = mid;
+      }
+      return lo;
+    };
+    const std::size_t begin = t == 0 ? 0 : first_at(t);
+    const std::size_t end = t + 1 == threads ? blocks : first_at(t + 1);
+    for (std::size_t b = begin; b < end; ++b) body(b);
+  }
 }
 
 // Reduces block(begin, end) -> T over fixed blocks; T needs `T += T`. `partial` is scratch kept
