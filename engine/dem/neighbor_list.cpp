@@ -127,19 +127,22 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
   };
   // One (y, z) row of cells, x from home_x + dx_lo to home_x + dx_hi (wrapped): one or two
   // contiguous runs, since a row's cells are adjacent in memory.
-  auto scan_x = [&](const Grid& g, std::size_t row, int x_lo, int x_count, std::uint32_t first_run_free,
+  // One (y, z) row of cells, x from x_lo over x_count cells (wrapped): one or two contiguous
+  // runs, since a row's cells are adjacent in memory. `first_free` applies to the run that starts
+  // at x_lo; the wrapped remainder is past the home cell, so it is all free unless nothing is.
+  auto scan_x = [&](const Grid& g, std::size_t row, int x_lo, int x_count, std::uint32_t first_free,
                     bool keep_lower) {
     const int nx = g.n[0];
+    const std::uint32_t rest_free = first_free == kNever ? kNever : 0u;
+    auto at = [&](int c) { return g.start[row + static_cast<std::size_t>(c)]; };
     if (x_lo < 0) {
-      scan_run(g, g.start[row + static_cast<std::size_t>(x_lo + nx)], g.start[row + nx], kNever == first_run_free ? kNever : 0, keep_lower);
-      scan_run(g, g.start[row], g.start[row + static_cast<std::size_t>(x_lo + x_count)], first_run_free, keep_lower);
+      scan_run(g, at(x_lo + nx), at(nx), rest_free, keep_lower);
+      scan_run(g, at(0), at(x_lo + x_count), first_free, keep_lower);
     } else if (x_lo + x_count > nx) {
-      scan_run(g, g.start[row + static_cast<std::size_t>(x_lo)], g.start[row + nx], first_run_free, keep_lower);
-      scan_run(g, g.start[row], g.start[row + static_cast<std::size_t>(x_lo + x_count - nx)],
-               kNever == first_run_free ? kNever : 0, keep_lower);
+      scan_run(g, at(x_lo), at(nx), first_free, keep_lower);
+      scan_run(g, at(0), at(x_lo + x_count - nx), rest_free, keep_lower);
     } else {
-      scan_run(g, g.start[row + static_cast<std::size_t>(x_lo)], g.start[row + static_cast<std::size_t>(x_lo + x_count)],
-               first_run_free, keep_lower);
+      scan_run(g, at(x_lo), at(x_lo + x_count), first_free, keep_lower);
     }
   };
   auto wrap = [](int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); };
