@@ -6,6 +6,7 @@ add_library(vem_dem STATIC
   dem/observables.cpp
   dem/spatial_order.cpp
   dem/stepper.cpp
+  dem/subnormals.cpp
   dem/system.cpp
 )
 target_include_directories(vem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

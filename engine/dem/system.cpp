@@ -4,6 +4,8 @@
 #include <sstream>
 
 #include "errors.hpp"
+#include "parallel.hpp"
+#include "subnormals.hpp"
 
 namespace vem::dem {
 
@@ -71,6 +73,8 @@ void System::state_changed() {
 void System::advance(std::uint64_t steps) {
   if (steps == 0) return;
   StepContext ctx{state_, config_.box, pairs_, neighbors_, dt_};
+  // Below kParallelMin particles every kernel runs on the calling thread (parallel.hpp).
+  const FlushSubnormals flush(state_.size() >= static_cast<std::size_t>(kParallelMin));
   std::uint64_t done = 0;
   try {
     kinetic_energy_ = stepper_->advance(ctx, steps, config_.max_kinetic_energy, done);
