@@ -64,12 +64,15 @@ int run(const BenchArgs& a, const std::string& command_line) {
   for (const auto& [name, st] : states)
     for (const auto& [dname, d] : dampings)
       for (int threads : a.threads) samples.push_back({name, dname, threads, "engine", {}, 0, 0, 0});
-  const bool with_liggghts = !a.ranks.empty() && !vem::liggghts::find_liggghts().empty();
+  std::vector<int> ranks;
+  for (int r : a.ranks)
+    if (r > 0) ranks.push_back(r);
+  const bool with_liggghts = !ranks.empty() && !vem::liggghts::find_liggghts().empty();
   if (with_liggghts)
     for (const auto& [name, st] : states)
-      for (int ranks : a.ranks) samples.push_back({name, "viscous", ranks, "LIGGGHTS", {}, 0, 0, 0});
+      for (int r : ranks) samples.push_back({name, "viscous", r, "LIGGGHTS", {}, 0, 0, 0});
   else
-    std::cerr << "LIGGGHTS not timed (not on PATH or --ranks empty)\n";
+    std::cerr << "LIGGGHTS not timed (not on PATH, or --ranks 0)\n";
   const std::string lig_dir = "runs/bench-liggghts";
 
   for (int rep = 0; rep < a.reps; ++rep)
@@ -164,7 +167,7 @@ Command register_bench(CLI::App& app, const std::string& command_line) {
   sub->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
   sub->add_option("--threads", args->threads, "Thread counts to time")->delimiter(',');
   sub->add_option("--skin", args->skin, "Verlet skin in r_S (default: the scene default)");
-  sub->add_option("--ranks", args->ranks, "LIGGGHTS MPI ranks to time (empty: engine only)")->delimiter(',');
+  sub->add_option("--ranks", args->ranks, "LIGGGHTS MPI ranks to time (0: engine only)")->delimiter(',');
   return {sub, [args, command_line] { return run(*args, command_line); }};
 }
 
