@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -47,6 +48,7 @@ struct ReproduceArgs {
 
 int run(const ReproduceArgs& a, const std::string& command_line) {
   return guarded([&] {
+    const auto started = std::chrono::steady_clock::now();
     const std::string out = a.out.empty() ? "results/" + a.preset : a.out;
     const std::string reference_path = a.reference.empty() ? out + "/values.json" : a.reference;
     nlohmann::json reference;
@@ -123,6 +125,9 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
     p.date = utc_minute();
     p.preset = a.preset;
     p.wall_time = wall;
+    p.command_wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    p.jobs = o.jobs;
+    p.threads_per_case = o.threads_per_case;
     p.runs_total = dirs.size();
     for (const auto& f : figures)
       if (f.derive == "crossengine") p.runs_total += f.runs;

@@ -48,7 +48,9 @@ void write_report(const std::string& path, const Provenance& p, const PublishedV
   o << "# Reproduction of Schenker et al. 2009: `" << p.preset << "` preset\n\n"
     << "- command: `" << p.command << "`\n- commit: " << p.commit << " (engine " << p.engine_id << ", " << p.compiler
     << ")\n- machine: " << p.machine << "\n- date: " << p.date << "\n- runs: " << p.runs_total << " (" << p.runs_cached
-    << " from the cache); total run time of the runs " << duration(p.wall_time) << "\n- published values: "
+    << " from the cache); total run time of the runs " << duration(p.wall_time) << "\n- wall time of the command: "
+    << duration(p.command_wall_time) << " (" << p.jobs << " case(s) at once, " << p.threads_per_case
+    << " thread(s) each; runs taken from the cache cost no time here)\n- published values: "
     << published.source << "\n- tolerance: " << published.tolerance_rule << "\n\n";
   o << "Every number below was produced by the command above; the per-figure folders hold the data (CSV) and the "
        "plots (plot.svg, plot.png) in the paper's axes with the published fit beside the reproduced points.\n\n";

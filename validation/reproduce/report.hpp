@@ -12,7 +12,9 @@ namespace vem::reproduce {
 
 struct Provenance {
   std::string command, commit, engine_id, compiler, machine, date, preset;
-  double wall_time = 0.0;
+  double wall_time = 0.0;          // s, the runs' own run times summed (cached runs: their first run)
+  double command_wall_time = 0.0;  // s, this command from start to report, cached runs included
+  int jobs = 1, threads_per_case = 1;
   std::size_t runs_total = 0, runs_cached = 0;
   std::vector<std::string> failed_runs;  // figure, case, and why the run stopped
 };

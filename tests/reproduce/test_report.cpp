@@ -1,0 +1,46 @@
+// REPORT.md's provenance: the command's own wall time stands beside the runs' summed run time,
+// with the scheduling that produced it, so a reader can tell a cached rerun from a fresh one.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "published.hpp"
+#include "report.hpp"
+
+namespace vem::reproduce {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Report, ProvenanceGivesTheCommandsWallTimeAndTheRunsSummedTime) {
+  const auto published = load_published(std::string(VEM_SOURCE_DIR) + "/validation/published/paper_values.json");
+  Provenance p;
+  p.command = "vem reproduce-paper --preset ci";
+  p.commit = "0123456789ab";
+  p.preset = "ci";
+  p.wall_time = 1026.0;         // 17.1 min of runs
+  p.command_wall_time = 555.0;  // 9.2 min on two cores
+  p.jobs = 2;
+  p.threads_per_case = 1;
+  p.runs_total = 60;
+  const auto dir = std::filesystem::temp_directory_path() / "vem-test-report";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "REPORT.md").string();
+  write_report(path, p, published, {});
+  const std::string text = slurp(path);
+  EXPECT_NE(text.find("total run time of the runs 17.1 min"), std::string::npos) << text;
+  EXPECT_NE(text.find("wall time of the command: 9.2 min (2 case(s) at once, 1 thread(s) each"), std::string::npos)
+      << text;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace vem::reproduce
