@@ -120,6 +120,36 @@ TEST(SegmentedFit, PaperSeparateFitsMeetAtTheCrossover) {
   EXPECT_NEAR(s.plateau, fig7(1.0, kc), 1e-12);
 }
 
+// Fig. 7's ci sweep: two k_nS at K_n 1e-4, the only K_n in the lower regime, and a plateau from
+// 1e-3 up. Two points at one x fix a level, not a slope: the scan must not put the crossover
+// just past them (a slope from a vanishing lever arm: a = -2.3, b = -20 in the report of
+// 81056fe), and without a second distinct x below the plateau there is no lower regime at all.
+TEST(SegmentedFit, RepeatedXDoesNotMakeASlopedRegime) {
+  const std::vector<double> x = {1e-4, 1e-4, 1e-3, 1e-2, 0.1, 0.1, 1.0};
+  const std::vector<double> y = {1.0028, 1.0418, 0.9025, 0.9462, 0.9984, 0.9859, 1.0113};
+  const SegmentedFit one_x = fit_two_regime(x, y);
+  if (one_x.ok) {
+    EXPECT_GE(one_x.crossover, 1e-3 * (1 - 1e-9)) << "lower regime on one distinct x";
+  }
+  // With the plateau's points moved up one decade the lower regime has one distinct x: refused.
+  const std::vector<double> x2 = {1e-4, 1e-4, 1e-4, 1e-4, 1e-4, 1.0};
+  const SegmentedFit refused = fit_two_regime(x2, {1.0, 1.01, 1.02, 0.99, 1.0, 1.03});
+  EXPECT_FALSE(refused.ok);
+  EXPECT_NE(refused.message.find("distinct"), std::string::npos) << refused.message;
+  // Exact data with each x given twice: the same answer as once.
+  const double kc = 5.4e-4;
+  std::vector<double> xx, yy;
+  for (double k : logspace(-8, 1, 19))
+    for (int rep = 0; rep < 2; ++rep) {
+      xx.push_back(k);
+      yy.push_back(fig7(k, kc));
+    }
+  const SegmentedFit twice = fit_two_regime(xx, yy);
+  ASSERT_TRUE(twice.ok) << twice.message;
+  EXPECT_NEAR(twice.crossover / kc, 1.0, 1e-6);
+  EXPECT_NEAR(twice.lower_b, 0.02, 1e-10);
+}
+
 TEST(SegmentedFit, BadInputIsRefused) {
   EXPECT_THROW(fit_two_regime({1, 2, 3}, {1, 2, 3}), AnalysisError);
   EXPECT_THROW(fit_two_regime({-1, 1, 2, 3, 4}, {1, 2, 3, 4, 5}), AnalysisError);  // log x

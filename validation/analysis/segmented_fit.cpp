@@ -70,9 +70,19 @@ SegmentedFit fit_two_regime(const std::vector<double>& x, const std::vector<doub
     u.push_back(to_axis(opt.x_axis, x[i]));
     v.push_back(to_axis(opt.y_axis, y[i]));
   }
+  // A sloped regime needs `min_points` distinct x values: repeated points at one x (seeds, or
+  // two k_nS at one K_n) fix a level, not a slope, and a crossover just past them would give
+  // that regime a slope from a vanishing lever arm.
+  std::vector<double> distinct;
+  for (double ui : u)
+    if (distinct.empty() || ui > distinct.back()) distinct.push_back(ui);
   const std::size_t k = std::max<std::size_t>(opt.min_points, 1);
-  const double ulo = u[k - 1];
-  const double uhi = opt.upper == UpperRegime::line ? u[u.size() - k] : u.back();
+  if (distinct.size() < (opt.upper == UpperRegime::line ? 2 * k : k + 1)) {
+    r.message = "fit_two_regime: too few distinct x values (" + std::to_string(distinct.size()) + ")";
+    return r;
+  }
+  const double ulo = distinct[k - 1];
+  const double uhi = opt.upper == UpperRegime::line ? distinct[distinct.size() - k] : distinct.back();
   if (!(uhi > ulo)) {
     r.message = "fit_two_regime: too few distinct x values";
     return r;

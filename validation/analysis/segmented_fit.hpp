@@ -12,8 +12,8 @@
 // number of parameters with u_c (Hudson 1966, JASA 61:1097; Seber & Wild 1989, Sect. 9.3);
 // its outermost points are reported, and a flag says when it reaches the end of the scan
 // (the data do not bound the crossover on that side).
-// Scan range: at least `min_points` data points at or below u_c (a sloped regime needs two);
-// above u_c as many for UpperRegime::line, while a plateau may start at the last data point
+// Scan range: at least `min_points` distinct x values at or below u_c (a sloped regime needs
+// two; repeated points at one x count once); above u_c as many for UpperRegime::line, while a plateau may start at the last data point
 // (no data on it: the model is then one straight line, and a crossover interval reaching there
 // says the data do not show the plateau).
 #include <cstddef>
@@ -33,7 +33,7 @@ struct SegmentedOptions {
   Axis y_axis = Axis::linear;
   UpperRegime upper = UpperRegime::plateau;
   double level = 0.95;
-  std::size_t min_points = 2;  // fewest data points on a sloped side of the crossover
+  std::size_t min_points = 2;  // fewest distinct x values on a sloped side of the crossover
   std::size_t scan = 400;      // scan points for the profile
 };
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <map>
 #include <numeric>
+#include <set>
 #include <sstream>
 
 #include "analysis.hpp"
@@ -408,8 +409,11 @@ FigureResult vs_kn(const ResultsByFigure& results, const PublishedValues& p, con
         f.notes.push_back("K_n " + g(r.grp->k_ratio(), 2) + " (k_nS " + g(r.grp->scene().structural.material.k_n, 2) +
                           "): not converged, " + std::to_string(r.gi.capped) + " cycle(s) up to q_i hit the relaxation cap");
     }
-  std::size_t below = 0;
-  for (double k : kn) below += k <= 1e-4 * (1 + 1e-9);
+  // Distinct K_n, not cases: two k_nS at one K_n fix a level there, not the lower regime's slope.
+  std::set<double> below_kn;
+  for (double k : kn)
+    if (k <= 1e-4 * (1 + 1e-9)) below_kn.insert(k);
+  const std::size_t below = below_kn.size();
   an::SegmentedOptions so;
   so.x_axis = an::Axis::log;
   so.y_axis = slope ? an::Axis::log : an::Axis::linear;
@@ -433,7 +437,7 @@ FigureResult vs_kn(const ResultsByFigure& results, const PublishedValues& p, con
       f.notes.push_back("segmented fit failed: " + seg.message);
     }
   } else {
-    f.notes.push_back(std::to_string(below) + " case(s) with K_n <= 1e-4: too few for the lower regime (the preset's sweep)");
+    f.notes.push_back(std::to_string(below) + " distinct K_n <= 1e-4: too few for the lower regime's slope (the preset's sweep)");
     if (!slope && !y.empty()) {
       double sum = 0;
       std::size_t k = 0;
