@@ -327,6 +327,8 @@ FigureResult beta(const ResultsByFigure& results, const PublishedValues& p, cons
   t << "figure,N_S,N_V,n,phi_s,beta,beta_se,beta_minus,beta_plus,r2,r2_log,q_start,q_end,points\n";
   std::map<std::string, std::vector<double>> betas, ses;
   double r2_min = 1.0;
+  double shift_sum = 0.0, shift_max = 0.0;  // half the change of beta when Phi_T,i moves by -+ its uncertainty
+  std::size_t shifts = 0;
   std::string range_rule;
   for (const std::string fig : {"fig2", "fig4"}) {
     std::vector<Group> groups;
@@ -343,6 +345,12 @@ FigureResult beta(const ResultsByFigure& results, const PublishedValues& p, cons
       }
       range_rule = b.range_rule;
       r2_min = std::min(r2_min, b.r2);
+      if (std::isfinite(b.beta_minus) && std::isfinite(b.beta_plus)) {
+        const double shift = std::fabs(b.beta_plus - b.beta_minus) / 2;
+        shift_sum += shift;
+        shift_max = std::max(shift_max, shift);
+        ++shifts;
+      }
       betas[fig].push_back(b.beta.value);
       ses[fig].push_back(b.beta.se);
       betas["all"].push_back(b.beta.value);
@@ -361,6 +369,10 @@ FigureResult beta(const ResultsByFigure& results, const PublishedValues& p, cons
       f.comparisons.push_back(compare(p, {id, m, u, "mean over " + std::to_string(betas[key].size()) + " cases"}));
     }
   if (!range_rule.empty()) f.notes.push_back("fit range: " + range_rule + "; smallest R^2 (linear scale) " + g(r2_min, 4));
+  if (shifts)
+    f.notes.push_back("sensitivity to Phi_T,i: moving Phi_T,i by -+ its uncertainty moves beta by " + g(shift_sum / shifts, 2) +
+                      " on average over " + std::to_string(shifts) + " cases, at most " + g(shift_max, 2) +
+                      " (beta_minus, beta_plus in beta.csv)");
   std::ostringstream gp;
   gp << kStyle << "set xlabel 'case'\nset ylabel 'beta'\n"
      << "plot 'beta.csv' using 0:6:7 with yerrorbars pt 7 title 'beta per case', "
