@@ -133,6 +133,37 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
       if (f.derive == "crossengine") p.runs_total += f.runs;
     p.runs_cached = cached;
     p.failed_runs = failed_runs;
+    {  // this report's runs: steps per run and one run's speed, for the estimate of what is missing
+      double steps = 0, particle_steps = 0, run_time = 0;
+      std::size_t n_runs = 0;
+      std::set<std::string> seen;
+      for (const auto& r : results) {
+        if (r.failed || !seen.insert(r.dir).second) continue;
+        double s = 0;
+        for (const auto& row : r.curve) s += static_cast<double>(row.steps);
+        steps += s;
+        particle_steps += s * static_cast<double>(r.c.scene.structural.count + r.c.scene.voids.count);
+        run_time += r.wall_time;
+        ++n_runs;
+      }
+      if (n_runs && run_time > 0) {
+        p.steps_per_run = steps / static_cast<double>(n_runs);
+        p.particle_steps_per_s = particle_steps / run_time;
+      }
+    }
+    for (const auto& [fig, s] : studies) {
+      if (needed.count(fig) || s.derive == "crossengine") continue;
+      vem::reproduce::MissingFigure m;
+      m.figure = fig;
+      m.uses = s.uses;
+      if (m.uses.empty())
+        for (const auto& c : vem::studies::expand_cases(s, a.preset)) {
+          ++m.runs;
+          if (vem::studies::case_finished(c, o)) ++m.finished;
+          else m.particle_runs += static_cast<double>(c.scene.structural.count + c.scene.voids.count);
+        }
+      p.missing.push_back(m);
+    }
     vem::reproduce::write_report(out + "/REPORT.md", p, published, figures);
     const auto values = vem::reproduce::values_json(p, figures);
     std::ofstream(out + "/values.json") << values.dump(2) << "\n";

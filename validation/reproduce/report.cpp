@@ -54,6 +54,30 @@ void write_report(const std::string& path, const Provenance& p, const PublishedV
     << published.source << "\n- tolerance: " << published.tolerance_rule << "\n\n";
   o << "Every number below was produced by the command above; the per-figure folders hold the data (CSV) and the "
        "plots (plot.svg, plot.png) in the paper's axes with the published fit beside the reproduced points.\n\n";
+  if (!p.missing.empty()) {
+    o << "## Not in this report\n\nThe preset's other figures (run them with `vem reproduce-paper --preset " << p.preset
+      << "`, or `--only` with their names). Estimates come from this report's own runs";
+    if (p.steps_per_run > 0 && p.particle_steps_per_s > 0)
+      o << ": " << g(p.steps_per_run, 3) << " steps per run and " << g(p.particle_steps_per_s, 3)
+        << " particle-steps/s per run; the number of cycles differs from run to run, so they are rough";
+    else
+      o << " (none here: no estimate)";
+    o << ".\n\n| figure | runs | already cached | particle-runs to go | estimated particle-steps | estimated run time (one run at a time) |\n"
+         "|---|---|---|---|---|---|\n";
+    for (const auto& m : p.missing) {
+      if (!m.uses.empty()) {
+        std::string u;
+        for (const auto& x : m.uses) u += (u.empty() ? "" : ", ") + x;
+        o << "| " << m.figure << " | derived from " << u << " | - | - | - | - |\n";
+        continue;
+      }
+      const double ps = m.particle_runs * p.steps_per_run;
+      o << "| " << m.figure << " | " << m.runs << " | " << m.finished << " | " << g(m.particle_runs, 6) << " | "
+        << (ps > 0 ? g(ps, 2) : std::string("-")) << " | "
+        << (ps > 0 && p.particle_steps_per_s > 0 ? duration(ps / p.particle_steps_per_s) : std::string("-")) << " |\n";
+    }
+    o << "\n";
+  }
   if (!p.failed_runs.empty()) {
     o << "## Runs that stopped before the end\n\nThese runs refused to go on (their figures use the others); each line "
          "is the run's own diagnostic.\n\n";

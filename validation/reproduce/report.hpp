@@ -10,6 +10,14 @@
 
 namespace vem::reproduce {
 
+// A figure of the preset that this report leaves out (`--only`), and what running it would take.
+struct MissingFigure {
+  std::string figure;
+  std::vector<std::string> uses;  // derived from these figures' runs (no runs of its own)
+  std::size_t runs = 0, finished = 0;  // its cases, and those already in the cache
+  double particle_runs = 0.0;          // sum of N_S + N_V over the cases not yet finished
+};
+
 struct Provenance {
   std::string command, commit, engine_id, compiler, machine, date, preset;
   double wall_time = 0.0;          // s, the runs' own run times summed (cached runs: their first run)
@@ -17,6 +25,10 @@ struct Provenance {
   int jobs = 1, threads_per_case = 1;
   std::size_t runs_total = 0, runs_cached = 0;
   std::vector<std::string> failed_runs;  // figure, case, and why the run stopped
+  std::vector<MissingFigure> missing;
+  // From this report's own runs, for the estimate of what is missing: mean steps per run and
+  // particle-steps per second of one run (0 when there are none).
+  double steps_per_run = 0.0, particle_steps_per_s = 0.0;
 };
 
 // Writes DIR/<figure>/ (tables, plot.gp, plot.svg, plot.png); returns a note when gnuplot failed.
