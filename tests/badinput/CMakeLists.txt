@@ -5,6 +5,7 @@ add_executable(badinput_tests
   test_bad_input.cpp
   test_folders.cpp
   test_kill.cpp
+  test_runs_engine.cpp
 )
 target_link_libraries(badinput_tests PRIVATE vem_protocol vem_studies GTest::gtest_main)
 target_compile_definitions(badinput_tests PRIVATE VEM_BINARY="$<TARGET_FILE:vem>"

@@ -43,6 +43,7 @@ struct ReproduceArgs {
   std::size_t resamples = 400;
   bool check = false;
   std::string crossengine_work = "runs/crossengine";
+  std::string runs_engine;  // derive from the cached runs of this engine id instead of running
 };
 
 
@@ -81,8 +82,28 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
       for (auto& c : vem::studies::expand_cases(studies[fig], a.preset)) cases.push_back(c);
     }
     // A failed case is a result: reported, and the figures use the rest.
-    const auto o = runner_options(a.cache, a.jobs, true);
-    const auto results = vem::studies::run_cases(cases, o);
+    auto o = runner_options(a.cache, a.jobs, true);
+    std::vector<vem::studies::CaseResult> results;
+    if (a.runs_engine.empty()) {
+      results = vem::studies::run_cases(cases, o);
+    } else {
+      // Another engine's runs, read as they are: this binary cannot add to them (it is not that
+      // engine), so a case that engine has not finished is reported as missing.
+      if (a.runs_engine.size() != 16 || a.runs_engine.find_first_not_of("0123456789abcdef") != std::string::npos)
+        throw vem::protocol::InputError("--runs-engine: expected an engine id of 16 hex digits (a run folder's "
+                                        "suffix, or `engine` in a run.json), got '" + a.runs_engine + "'");
+      for (const auto& fig : needed)
+        if (studies[fig].derive == "crossengine")
+          throw vem::protocol::InputError("--runs-engine: " + fig + " runs both engines itself; leave it out with --only");
+      o.engine_id = a.runs_engine;
+      for (const auto& c : cases) {
+        auto r = vem::studies::cached_result(c, o);
+        if (r.failed) r.failure = "not finished by engine " + a.runs_engine + " in " + a.cache +
+                                  " (run it with that engine's binary: vem study studies/" + c.figure + ".json --preset " +
+                                  a.preset + ")";
+        results.push_back(std::move(r));
+      }
+    }
     vem::reproduce::ResultsByFigure by_figure;
     std::size_t cached = 0;
     std::set<std::string> dirs;
@@ -120,6 +141,16 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
     p.command = command_line;
     p.commit = build_commit();
     p.engine_id = build_engine_id();
+    p.runs_engine_id = a.runs_engine;
+    if (!a.runs_engine.empty()) {  // the commits that made them, from each run's run.json
+      std::set<std::string> commits;
+      for (const auto& r : results) {
+        if (r.failed) continue;
+        std::ifstream in(r.dir + "/run.json");
+        if (in) commits.insert(nlohmann::json::parse(in).value("git_commit", std::string("?")));
+      }
+      for (const auto& c : commits) p.runs_commits += (p.runs_commits.empty() ? "" : ", ") + c;
+    }
     p.compiler = build_compiler();
     p.machine = vem::protocol::machine_description();
     p.date = utc_minute();
@@ -201,6 +232,9 @@ Command register_reproduce(CLI::App& app, const std::string& command_line) {
   auto args = std::make_shared<ReproduceArgs>();
   CLI::App* sub = app.add_subcommand("reproduce-paper", "Regenerate results/<preset>/: every figure, the comparison with the paper, REPORT.md");
   sub->add_option("--preset", args->preset, "ci or paper")->capture_default_str();
+  sub->add_option("--runs-engine", args->runs_engine,
+                  "Derive from the cached runs of this engine id (16 hex digits) instead of running: a "
+                  "campaign of long runs made by one engine, analysed by this build");
   sub->add_option("--only", args->only, "Figures to derive, e.g. fig1,fig2 (their dependencies run too)")->delimiter(',');
   sub->add_option("--cache", args->cache, "Folder of cached case runs")->capture_default_str();
   sub->add_option("-o,--out", args->out, "Output folder (default results/<preset>)");

@@ -528,6 +528,17 @@ FigureResult derive_figure(const vem::studies::StudySpec& study, const ResultsBy
   };
   FigureResult f;
   const std::string& d = study.derive;
+  const std::vector<std::string> sources = study.uses.empty() ? std::vector<std::string>{study.figure} : study.uses;
+  for (const auto& s : sources) {
+    const auto it = results.find(s);
+    if (it == results.end() || it->second.empty()) {  // every run failed or is missing: nothing to derive
+      f.figure = study.figure;
+      f.caption = study.caption;
+      f.derive = d;
+      f.notes.push_back("no finished run of " + s + ": nothing derived (the runs that stopped are listed above)");
+      return f;
+    }
+  }
   if (d == "cn_curve") f = cn_curve(own(), published, options);
   else if (d == "inflection_vs_n") f = inflection_vs_n(own(), published, options);
   else if (d == "cn_i_vs_q_i") f = cn_i_vs_q_i(results, published, options);
@@ -539,7 +550,6 @@ FigureResult derive_figure(const vem::studies::StudySpec& study, const ResultsBy
   f.figure = study.figure;
   f.caption = study.caption;
   f.derive = d;
-  const std::vector<std::string> sources = study.uses.empty() ? std::vector<std::string>{study.figure} : study.uses;
   for (const auto& s : sources) {
     const auto it = results.find(s);
     if (it == results.end()) continue;

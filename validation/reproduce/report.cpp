@@ -47,7 +47,12 @@ void write_report(const std::string& path, const Provenance& p, const PublishedV
   std::ostringstream o;
   o << "# Reproduction of Schenker et al. 2009: `" << p.preset << "` preset\n\n"
     << "- command: `" << p.command << "`\n- commit: " << p.commit << " (engine " << p.engine_id << ", " << p.compiler
-    << ")\n- machine: " << p.machine << "\n- date: " << p.date << "\n- runs: " << p.runs_total << " (" << p.runs_cached
+    << ")\n";
+  if (!p.runs_engine_id.empty())
+    o << "- engine of the runs: " << p.runs_engine_id << " (commit " << (p.runs_commits.empty() ? "?" : p.runs_commits)
+      << "), read from the cache as they are; the analysis and this report are this commit's (engine " << p.engine_id
+      << ")\n";
+  o << "- machine: " << p.machine << "\n- date: " << p.date << "\n- runs: " << p.runs_total << " (" << p.runs_cached
     << " from the cache); total run time of the runs " << duration(p.wall_time) << "\n- wall time of the command: "
     << duration(p.command_wall_time) << " (" << p.jobs << " case(s) at once, " << p.threads_per_case
     << " thread(s) each; runs taken from the cache cost no time here)\n- published values: "
@@ -124,6 +129,7 @@ nlohmann::json values_json(const Provenance& p, const std::vector<FigureResult>&
   j["preset"] = p.preset;
   j["commit"] = p.commit;
   j["engine_id"] = p.engine_id;
+  if (!p.runs_engine_id.empty()) j["runs_engine_id"] = p.runs_engine_id;
   j["comparisons"] = nlohmann::json::array();
   j["laws"] = nlohmann::json::array();
   for (const auto& f : figures) {

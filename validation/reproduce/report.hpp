@@ -20,6 +20,8 @@ struct MissingFigure {
 
 struct Provenance {
   std::string command, commit, engine_id, compiler, machine, date, preset;
+  std::string runs_engine_id;  // set when the runs were made by another engine (--runs-engine)
+  std::string runs_commits;    // the commits that made those runs (their run.json)
   double wall_time = 0.0;          // s, the runs' own run times summed (cached runs: their first run)
   double command_wall_time = 0.0;  // s, this command from start to report, cached runs included
   int jobs = 1, threads_per_case = 1;
