@@ -10,6 +10,7 @@ add_subdirectory(convergence)
 add_executable(vem
   cli/main.cpp
   cli/command_study.cpp
+  cli/command_campaign.cpp
   cli/command_bench.cpp
   cli/command_reproduce.cpp
   cli/command_crosscheck.cpp

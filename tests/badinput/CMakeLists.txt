@@ -3,6 +3,7 @@
 # full disks.
 add_executable(badinput_tests
   test_bad_input.cpp
+  test_campaign.cpp
   test_folders.cpp
   test_kill.cpp
   test_runs_engine.cpp

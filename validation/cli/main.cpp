@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   const std::vector<vem::cli::Command> commands = {
       vem::cli::register_run(app, command_line),
       vem::cli::register_study(app, command_line),
+      vem::cli::register_campaign(app, command_line),
       vem::cli::register_bench(app, command_line),
       vem::cli::register_reproduce(app, command_line),
       vem::cli::register_crosscheck(app, command_line),

@@ -5,6 +5,7 @@
 namespace vem::cli {
 
 Command register_study(CLI::App& app, const std::string& command_line);
+Command register_campaign(CLI::App& app, const std::string& command_line);
 Command register_bench(CLI::App& app, const std::string& command_line);
 Command register_reproduce(CLI::App& app, const std::string& command_line);
 Command register_crosscheck(CLI::App& app, const std::string& command_line);

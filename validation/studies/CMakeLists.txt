@@ -1,5 +1,6 @@
 # validation/studies: study files (one per figure), their cases, and the cached parallel runner.
 add_library(vem_studies STATIC
+  campaign.cpp
   case_runner.cpp
   study.cpp
 )

@@ -115,6 +115,8 @@ std::string progress(std::size_t done, std::size_t total) {
 
 }  // namespace
 
+bool folder_holds_finished_run(const std::string& dir) { return finished(dir); }
+
 bool case_finished(const Case& c, const RunnerOptions& o) { return finished(case_dir(c, o)); }
 
 CaseResult cached_result(const Case& c, const RunnerOptions& o) {

@@ -38,6 +38,8 @@ struct CaseResult {
 std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOptions& options);
 
 std::string case_dir(const Case& c, const RunnerOptions& options);
+// True when a run folder holds a finished run: run.json says so and curve.json is there.
+bool folder_holds_finished_run(const std::string& dir);
 // True when the case's folder holds a finished run (its result can be read without running).
 bool case_finished(const Case& c, const RunnerOptions& options);
 // The finished run of a case (curve, wall time) without running anything; failed = true with
