@@ -2,7 +2,8 @@
 // saved, and restored into a fresh cache (its original folder gone) resumes there to the curve of
 // an uninterrupted run, bit for bit; a finished case carried the same way is reused, not rerun;
 // restore never overwrites a finished or further-advanced run; a run that records per-cycle
-// positions beyond the carry limit is refused naming the file and the setting that avoids it.
+// positions beyond the carry limit is refused naming the file and the setting that avoids it; the
+// carried provenance names no folder of the machine it ran on.
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -124,6 +125,11 @@ TEST(Campaign, AKilledCaseCarriedToAFreshCacheResumesToTheUninterruptedCurve) {
   EXPECT_TRUE(fs::exists(carried / "checkpoint.bin"));
   EXPECT_FALSE(fs::exists(carried / "positions.bin"));
   EXPECT_FALSE(fs::exists(carried / ".lock"));
+  // Committed files must not name the machine's folders: the case run's command shows the binary
+  // relative to the working folder, or by its name.
+  const std::string run_json = slurp((carried / "run.json").string());
+  EXPECT_EQ(run_json.find("\"command\": \"/"), std::string::npos) << run_json;
+  EXPECT_NE(run_json.find("vem run "), std::string::npos) << run_json;
   fs::remove_all(dir + "/part");  // the machine it ran on is gone
 
   r = run_child(vem_argv({"campaign", "restore", s, "--from", dir + "/carried", "--cache", dir + "/fresh"}),

@@ -62,6 +62,16 @@ double cost(const Case& c) {
          ((s.expansion.q_max - s.voids.start_q) / s.increment()) * (10.0 + length) / s.dt_safety;
 }
 
+// argv[0] of a case run, which its run.json records: the binary relative to the working folder,
+// as a user would type it (its absolute path names the machine's folders, and run.json files are
+// committed when a campaign is carried).
+std::string shown_binary(const std::string& binary) {
+  std::error_code ec;
+  const fs::path rel = fs::relative(binary, fs::current_path(), ec);
+  if (ec || rel.empty() || *rel.begin() == "..") return fs::path(binary).filename().string();
+  return "./" + rel.string();
+}
+
 pid_t start(const Case& c, const std::string& dir, const RunnerOptions& o) {
   fs::create_directories(dir);
   const bool resume = fs::exists(dir + "/checkpoint.bin");
@@ -71,6 +81,7 @@ pid_t start(const Case& c, const std::string& dir, const RunnerOptions& o) {
   const std::string threads = std::to_string(o.threads_per_case);
   const std::string log = dir + "/vem.log";
   const std::string scene = dir + "/scene.in.json";
+  const std::string argv0 = shown_binary(o.vem_binary);
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
@@ -80,10 +91,10 @@ pid_t start(const Case& c, const std::string& dir, const RunnerOptions& o) {
       dup2(fd, 2);
     }
     if (resume)
-      execl(o.vem_binary.c_str(), o.vem_binary.c_str(), "run", "--resume", dir.c_str(), "-j", threads.c_str(),
+      execl(o.vem_binary.c_str(), argv0.c_str(), "run", "--resume", dir.c_str(), "-j", threads.c_str(),
             (char*)nullptr);
     else
-      execl(o.vem_binary.c_str(), o.vem_binary.c_str(), "run", scene.c_str(), "-o", dir.c_str(), "--force", "-j",
+      execl(o.vem_binary.c_str(), argv0.c_str(), "run", scene.c_str(), "-o", dir.c_str(), "--force", "-j",
             threads.c_str(), (char*)nullptr);
     _exit(127);
   }
