@@ -127,7 +127,7 @@ CarryResult save_campaign(const std::vector<Case>& cases, const std::string& cac
   std::set<const Case*> found;
   for (const auto& [name, c] : folders) found.insert(c);
   for (const auto& c : cases)
-    if (!found.count(&c)) out.absent.push_back(c.label);
+    if (!found.count(&c)) out.absent.push_back(c.figure + " " + c.label);
   fs::create_directories(into);
   for (const auto& [name, c] : folders) {
     const fs::path dir = fs::path(cache) / name;
@@ -171,7 +171,7 @@ CarryResult restore_campaign(const std::vector<Case>& cases, const std::string& 
   std::set<const Case*> found;
   for (const auto& [name, c] : folders) found.insert(c);
   for (const auto& c : cases)
-    if (!found.count(&c)) out.absent.push_back(c.label);
+    if (!found.count(&c)) out.absent.push_back(c.figure + " " + c.label);
   fs::create_directories(cache);
   for (const auto& [name, c] : folders) {
     const fs::path src = fs::path(from) / name, dst = fs::path(cache) / name;
