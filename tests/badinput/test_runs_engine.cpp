@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "../stability/run_child.hpp"
+#include "study.hpp"
 
 namespace fs = std::filesystem;
 using vem::testing::run_child;
@@ -48,9 +50,34 @@ TEST(RunsEngine, CasesThatEngineHasNotFinishedAreReportedAndNotRun) {
   const auto r = run_child(reproduce(dir, "fig1", "0123456789abcdef"), dir + "/vem", 120);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_LT(r.wall_s, 60.0);  // nothing ran: Fig. 1's ci runs take about a minute of one core
-  EXPECT_NE(r.out.find("failed run: fig1 base scene, seed 1: not finished by engine 0123456789abcdef"),
+  EXPECT_NE(r.out.find("failed run: fig1 base scene, seed 1: not finished by engine 0123456789abcdef in " + dir + "/cache: not run"),
             std::string::npos) << r.out;
   EXPECT_TRUE(fs::is_empty(dir + "/cache"));  // no run folder was started
   const std::string report = slurp(dir + "/out/REPORT.md");
   EXPECT_NE(report.find("- engine of the runs: 0123456789abcdef"), std::string::npos) << report;
+}
+
+TEST(RunsEngine, AnUnfinishedCaseIsReportedWithHowFarThatEngineGot) {
+  const std::string dir = vem::testing::scratch("runs_engine_progress");
+  const auto cases = vem::studies::expand_cases(vem::studies::load_study(kRoot + "/studies/fig1.json"), "ci");
+  ASSERT_EQ(cases.size(), 3u);
+  // Seed 1 holds a checkpoint and three cycles of curve; seed 2 is still growing; seed 3 never ran.
+  const std::string engine = "0123456789abcdef";
+  const std::string one = dir + "/cache/" + cases[0].scene_hash + "-" + engine;
+  fs::create_directories(one);
+  std::ofstream(one + "/checkpoint.bin") << "state";
+  std::ofstream(one + "/curve.csv") << "cycle,q,cn\n0,0.005,0.1\n1,0.010,0.1\n2,0.015,0.2\n";
+  fs::create_directories(dir + "/cache/" + cases[1].scene_hash + "-" + engine);
+  const auto r = run_child(reproduce(dir, "fig1", engine), dir + "/vem", 120);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  const std::string report = slurp(dir + "/out/REPORT.md");
+  EXPECT_NE(report.find("seed 1: not finished by engine " + engine + " in " + dir +
+                        "/cache: at cycle 3 (q 0.0150), resumable from its checkpoint"),
+            std::string::npos) << report;
+  EXPECT_NE(report.find("seed 2: not finished by engine " + engine + " in " + dir +
+                        "/cache: started, still in its growth steps"),
+            std::string::npos) << report;
+  EXPECT_NE(report.find("seed 3: not finished by engine " + engine + " in " + dir + "/cache: not run"),
+            std::string::npos) << report;
+  EXPECT_FALSE(fs::exists(one + "/run.json"));  // nothing was run or resumed
 }

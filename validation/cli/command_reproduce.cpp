@@ -98,9 +98,17 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
       o.engine_id = a.runs_engine;
       for (const auto& c : cases) {
         auto r = vem::studies::cached_result(c, o);
-        if (r.failed) r.failure = "not finished by engine " + a.runs_engine + " in " + a.cache +
-                                  " (run it with that engine's binary: vem study studies/" + c.figure + ".json --preset " +
-                                  a.preset + ")";
+        if (r.failed) {
+          const auto p = vem::studies::run_progress(r.dir);
+          char at[96];
+          std::snprintf(at, sizeof at, "at cycle %zu (q %.4f), resumable from its checkpoint", p.cycles, p.q);
+          const std::string how = p.checkpoint ? std::string(at)
+                                  : p.started  ? std::string("started, still in its growth steps (no checkpoint)")
+                                               : std::string("not run");
+          r.failure = "not finished by engine " + a.runs_engine + " in " + a.cache + ": " + how +
+                      " (go on with that engine's binary: vem study studies/" + c.figure + ".json --preset " + a.preset +
+                      ")";
+        }
         results.push_back(std::move(r));
       }
     }

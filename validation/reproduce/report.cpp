@@ -84,8 +84,8 @@ void write_report(const std::string& path, const Provenance& p, const PublishedV
     o << "\n";
   }
   if (!p.failed_runs.empty()) {
-    o << "## Runs that stopped before the end\n\nThese runs refused to go on (their figures use the others); each line "
-         "is the run's own diagnostic.\n\n";
+    o << "## Runs that stopped before the end\n\nThese runs did not finish (their figures use the others). Each line is "
+         "the run's own diagnostic, or, for the runs of another engine (`--runs-engine`), how far that engine got.\n\n";
     for (const auto& f : p.failed_runs) o << "- " << f << "\n";
     o << "\n";
   }

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -127,6 +128,25 @@ std::string progress(std::size_t done, std::size_t total) {
 }  // namespace
 
 bool folder_holds_finished_run(const std::string& dir) { return finished(dir); }
+
+RunProgress run_progress(const std::string& dir) {
+  RunProgress p;
+  p.started = fs::is_directory(dir);
+  p.checkpoint = fs::exists(dir + "/checkpoint.bin");
+  std::ifstream in(dir + "/curve.csv");
+  std::string line, last;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line))
+    if (!line.empty()) {
+      ++p.cycles;
+      last = line;
+    }
+  if (!last.empty()) {
+    const auto comma = last.find(',');
+    p.q = std::strtod(last.c_str() + comma + 1, nullptr);  // cycle,q,...
+  }
+  return p;
+}
 
 bool case_finished(const Case& c, const RunnerOptions& o) { return finished(case_dir(c, o)); }
 

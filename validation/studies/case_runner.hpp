@@ -42,6 +42,14 @@ std::string case_dir(const Case& c, const RunnerOptions& options);
 bool folder_holds_finished_run(const std::string& dir);
 // True when the case's folder holds a finished run (its result can be read without running).
 bool case_finished(const Case& c, const RunnerOptions& options);
+// How far an unfinished run folder got, for a report of runs that are not there yet.
+struct RunProgress {
+  bool started = false;         // the folder exists
+  bool checkpoint = false;      // it holds a checkpoint to resume from
+  std::size_t cycles = 0;       // rows of its curve.csv
+  double q = 0.0;               // of the last row
+};
+RunProgress run_progress(const std::string& dir);
 // The finished run of a case (curve, wall time) without running anything; failed = true with
 // failure "not run yet" when the case has no finished run.
 CaseResult cached_result(const Case& c, const RunnerOptions& options);
