@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "../stability/run_child.hpp"
+#include "physics_rows.hpp"
 
 namespace fs = std::filesystem;
 using vem::testing::run_child;
@@ -54,14 +55,7 @@ fs::path only_case(const std::string& cache) {
   return dirs.empty() ? fs::path() : dirs.front();
 }
 
-// curve.csv without its last column (the relaxation's wall time).
-std::vector<std::string> physics_rows(const fs::path& csv) {
-  std::ifstream in(csv);
-  std::vector<std::string> rows;
-  std::string line;
-  while (std::getline(in, line)) rows.push_back(line.substr(0, line.rfind(',')));
-  return rows;
-}
+std::vector<std::string> physics_rows(const fs::path& csv) { return vem::testing::physics_rows(csv.string()); }
 
 std::size_t lines(const fs::path& p) { return physics_rows(p).size(); }
 

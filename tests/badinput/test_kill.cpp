@@ -22,9 +22,11 @@
 #include <thread>
 
 #include "../stability/run_child.hpp"
+#include "physics_rows.hpp"
 
 namespace fs = std::filesystem;
 using vem::testing::run_child;
+using vem::testing::physics_rows;
 using vem::testing::slurp;
 using Clock = std::chrono::steady_clock;
 
@@ -35,14 +37,6 @@ const char* kScene = R"({
   "structural": {"count": 250, "volume_fraction": 0.4}, "voids": {"count": 125},
   "expansion": {"q_max": 1.3, "relaxation": {"mode": "adaptive"}}, "checkpoint_every": 5, "seed": 3
 })";
-
-std::vector<std::string> physics_rows(const std::string& csv) {
-  std::ifstream in(csv);
-  std::vector<std::string> rows;
-  std::string line;
-  while (std::getline(in, line)) rows.push_back(line.substr(0, line.rfind(',')));
-  return rows;
-}
 
 pid_t spawn(const std::vector<std::string>& argv, const std::string& log, bool own_group) {
   const pid_t pid = fork();

@@ -35,17 +35,22 @@ std::uint64_t curve_rows(const fs::path& dir) {
   return lines > 0 ? lines - 1 : 0;  // the header
 }
 
-// The case folders of `cases` in `root`, any engine id, each once.
-std::vector<std::pair<std::string, const Case*>> folders_of(const std::vector<Case>& cases, const fs::path& root) {
+// The case folders of `cases` in `root`, any engine id, each once; `absent` gets the cases with none.
+std::vector<std::pair<std::string, const Case*>> folders_of(const std::vector<Case>& cases, const fs::path& root,
+                                                            std::vector<std::string>& absent) {
   std::vector<std::pair<std::string, const Case*>> out;
-  if (!fs::is_directory(root)) return out;
   std::set<std::string> seen;
   for (const auto& c : cases) {
     const std::string prefix = c.scene_hash + "-";
-    for (const auto& e : fs::directory_iterator(root)) {
-      const std::string name = e.path().filename().string();
-      if (e.is_directory() && name.rfind(prefix, 0) == 0 && seen.insert(name).second) out.emplace_back(name, &c);
-    }
+    bool any = false;
+    if (fs::is_directory(root))
+      for (const auto& e : fs::directory_iterator(root)) {
+        const std::string name = e.path().filename().string();
+        if (!e.is_directory() || name.rfind(prefix, 0) != 0) continue;
+        any = true;
+        if (seen.insert(name).second) out.emplace_back(name, &c);
+      }
+    if (!any) absent.push_back(c.figure + " " + c.label);
   }
   return out;
 }
@@ -123,11 +128,7 @@ void replace(const fs::path& tmp, const fs::path& dst) {
 CarryResult save_campaign(const std::vector<Case>& cases, const std::string& cache, const std::string& into,
                           std::uintmax_t max_file_bytes) {
   CarryResult out;
-  const auto folders = folders_of(cases, cache);
-  std::set<const Case*> found;
-  for (const auto& [name, c] : folders) found.insert(c);
-  for (const auto& c : cases)
-    if (!found.count(&c)) out.absent.push_back(c.figure + " " + c.label);
+  const auto folders = folders_of(cases, cache, out.absent);
   fs::create_directories(into);
   for (const auto& [name, c] : folders) {
     const fs::path dir = fs::path(cache) / name;
@@ -167,11 +168,7 @@ CarryResult save_campaign(const std::vector<Case>& cases, const std::string& cac
 
 CarryResult restore_campaign(const std::vector<Case>& cases, const std::string& from, const std::string& cache) {
   CarryResult out;
-  const auto folders = folders_of(cases, from);
-  std::set<const Case*> found;
-  for (const auto& [name, c] : folders) found.insert(c);
-  for (const auto& c : cases)
-    if (!found.count(&c)) out.absent.push_back(c.figure + " " + c.label);
+  const auto folders = folders_of(cases, from, out.absent);
   fs::create_directories(cache);
   for (const auto& [name, c] : folders) {
     const fs::path src = fs::path(from) / name, dst = fs::path(cache) / name;
