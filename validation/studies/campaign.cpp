@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <set>
 
 #include "case_runner.hpp"
@@ -110,12 +111,12 @@ bool copy_state(const fs::path& dir, const fs::path& tmp, CarriedCase& c, std::u
   return true;
 }
 
-CarriedCase::State state_of(const fs::path& dir, bool& carriable) {
-  carriable = true;
+// What a folder holds that can be carried: an unfinished run (a checkpoint), a finished one, or
+// neither (growing, or never started).
+std::optional<CarriedCase::State> state_of(const fs::path& dir) {
   if (fs::exists(dir / "checkpoint.bin")) return CarriedCase::State::unfinished;
   if (folder_holds_finished_run(dir.string())) return CarriedCase::State::finished;
-  carriable = false;
-  return CarriedCase::State::unfinished;
+  return std::nullopt;
 }
 
 void replace(const fs::path& tmp, const fs::path& dst) {
@@ -135,13 +136,13 @@ CarryResult save_campaign(const std::vector<Case>& cases, const std::string& cac
     CarriedCase cc;
     cc.folder = name;
     cc.label = c->figure + " " + c->label;
-    bool carriable = false;
-    cc.state = state_of(dir, carriable);
-    if (!carriable) {
+    const auto state = state_of(dir);
+    if (!state) {
       cc.note = "no checkpoint yet (growing, or never started)";
       out.skipped.push_back(cc);
       continue;
     }
+    cc.state = *state;
     const fs::path tmp = fs::path(into) / ("." + name + ".partial");
     const auto attempt = [&] {
       try {
@@ -175,10 +176,10 @@ CarryResult restore_campaign(const std::vector<Case>& cases, const std::string& 
     CarriedCase cc;
     cc.folder = name;
     cc.label = c->figure + " " + c->label;
-    bool carriable = false;
-    cc.state = state_of(src, carriable);
+    const auto state = state_of(src);
+    if (state) cc.state = *state;
     cc.curve_rows = curve_rows(src);
-    if (!carriable)
+    if (!state)
       cc.note = "holds neither a finished run nor a checkpoint";
     else if (fs::exists(dst) && folder_holds_finished_run(dst.string()) && !fs::exists(dst / "checkpoint.bin"))
       cc.note = "already finished in the cache";
