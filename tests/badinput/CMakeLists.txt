@@ -7,6 +7,7 @@ add_executable(badinput_tests
   test_folders.cpp
   test_kill.cpp
   test_runs_engine.cpp
+  test_schedule.cpp
 )
 target_link_libraries(badinput_tests PRIVATE vem_protocol vem_studies GTest::gtest_main)
 target_compile_definitions(badinput_tests PRIVATE VEM_BINARY="$<TARGET_FILE:vem>"

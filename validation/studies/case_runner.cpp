@@ -148,6 +148,30 @@ RunProgress run_progress(const std::string& dir) {
   return p;
 }
 
+double remaining_cost(const Case& c, const std::string& dir) {
+  const double full = cost(c);
+  const RunProgress p = run_progress(dir);
+  const double span = c.scene.expansion.q_max - c.scene.voids.start_q;
+  if (!p.checkpoint || p.cycles == 0 || !(span > 0)) return full;
+  return full * std::clamp((c.scene.expansion.q_max - p.q) / span, 0.0, 1.0);
+}
+
+std::vector<std::size_t> schedule(const std::vector<Case>& cases, const RunnerOptions& o) {
+  std::vector<std::size_t> todo;
+  std::vector<double> left(cases.size(), 0.0);
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string dir = case_dir(cases[k], o);
+    if (!seen.insert(dir).second || finished(dir)) continue;
+    todo.push_back(k);
+    left[k] = remaining_cost(cases[k], dir);
+  }
+  // Longest remaining first (LPT): a long fresh case does not wait behind short resumed ones,
+  // which would leave one core idle at the end; equal costs keep the study's order.
+  std::stable_sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) { return left[a] > left[b]; });
+  return todo;
+}
+
 bool case_finished(const Case& c, const RunnerOptions& o) { return finished(case_dir(c, o)); }
 
 CaseResult cached_result(const Case& c, const RunnerOptions& o) {
@@ -172,10 +196,9 @@ std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOp
   // One run per distinct scene: figures sharing a case share its folder.
   std::vector<std::size_t> todo;
   std::set<std::string> seen;
-  for (std::size_t k = 0; k < cases.size(); ++k)
-    if (seen.insert(case_dir(cases[k], o)).second && !finished(case_dir(cases[k], o))) todo.push_back(k);
+  for (std::size_t k = 0; k < cases.size(); ++k) seen.insert(case_dir(cases[k], o));
   const std::size_t distinct = seen.size();
-  std::sort(todo.begin(), todo.end(), [&](std::size_t a, std::size_t b) { return cost(cases[a]) > cost(cases[b]); });
+  todo = schedule(cases, o);
   log(std::to_string(distinct) + " distinct cases, " + std::to_string(distinct - todo.size()) + " cached, " +
       std::to_string(todo.size()) + " to run on " + std::to_string(o.jobs) + " job(s)");
 
@@ -183,8 +206,9 @@ std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOp
   std::map<pid_t, std::size_t> running;
   std::vector<std::string> failures;
   std::size_t next = 0, done = 0;
+  std::map<std::size_t, double> left;  // cost still to run, by case, as scheduled
   double cost_done = 0, cost_total = 0;
-  for (std::size_t k : todo) cost_total += cost(cases[k]);
+  for (std::size_t k : todo) cost_total += left[k] = remaining_cost(cases[k], case_dir(cases[k], o));
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && static_cast<int>(running.size()) < o.jobs) {
       const std::size_t k = todo[next++];
@@ -198,7 +222,7 @@ std::vector<CaseResult> run_cases(const std::vector<Case>& cases, const RunnerOp
     const std::size_t k = it->second;
     running.erase(it);
     ++done;
-    cost_done += cost(cases[k]);
+    cost_done += left[k];
     const std::string dir = case_dir(cases[k], o);
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     const double eta = cost_done > 0 ? elapsed * (cost_total - cost_done) / cost_done : 0.0;

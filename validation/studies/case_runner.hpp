@@ -50,6 +50,13 @@ struct RunProgress {
   double q = 0.0;               // of the last row
 };
 RunProgress run_progress(const std::string& dir);
+// Rough cost still to run of a case in `dir` (particles x steps): all of it for a fresh run or
+// one still growing (growth has no checkpoint), the expansion from its last cycle's q to q_max
+// for one that resumes from a checkpoint.
+double remaining_cost(const Case& c, const std::string& dir);
+// The cases run_cases starts, in its order: one per distinct folder, finished ones left out,
+// the largest remaining cost first.
+std::vector<std::size_t> schedule(const std::vector<Case>& cases, const RunnerOptions& options);
 // The finished run of a case (curve, wall time) without running anything; failed = true with
 // failure "not run yet" when the case has no finished run.
 CaseResult cached_result(const Case& c, const RunnerOptions& options);
