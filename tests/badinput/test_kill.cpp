@@ -5,11 +5,12 @@
 //   - right after a checkpoint was written (checkpoint.bin replaced);
 //   - at random times during expansion and at the end;
 // and a study killed with all its case runs (the process group) reuses its finished cases and
-// resumes the interrupted ones when rerun, giving the same results. A second run on a folder in
-// use is refused.
+// resumes the interrupted ones when rerun, giving the same results; a study killed alone takes its
+// case runs with it. A second run on a folder in use is refused.
 #include <gtest/gtest.h>
 
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -261,4 +262,74 @@ TEST(Kill, StudyKilledMidWayReusesItsCachedCasesAndGivesTheSameResults) {
     const std::string name = e.path().filename().string();
     EXPECT_EQ(physics_rows(e.path().string() + "/curve.csv"), physics_rows(cache + "/" + name + "/curve.csv")) << name;
   }
+}
+
+namespace {
+
+// The processes whose parent is `parent` (from /proc/PID/stat: "pid (comm) state ppid ...").
+std::vector<pid_t> children_of(pid_t parent) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string stat = slurp(e.path().string() + "/stat");
+    const auto close = stat.rfind(')');
+    if (close == std::string::npos) continue;
+    std::istringstream rest(stat.substr(close + 2));
+    char state = 0;
+    pid_t ppid = 0;
+    if (rest >> state >> ppid && ppid == parent) out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+// Gone: no such process, or a zombie nobody has reaped yet (it computes nothing, holds no lock).
+bool gone(pid_t pid) {
+  const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+  const auto close = stat.rfind(')');
+  return close == std::string::npos || stat.compare(close + 2, 1, "Z") == 0;
+}
+
+}  // namespace
+
+// Two cases of several minutes each: long enough that a case run outliving its study is seen.
+const char* kLongStudy = R"({
+  "figure": "killtest",
+  "caption": "kill test: two long cases",
+  "scene": {"structural": {"count": 1500, "volume_fraction": 0.4}, "voids": {"count": 750},
+            "expansion": {"q_max": 2.5, "relaxation": {"mode": "fixed", "length": 200}}, "checkpoint_every": 5},
+  "presets": {"ci": {"seeds": [1, 2]}}
+})";
+
+// Killing the study process alone (not its group, as `kill PID` does) takes its case runs with it,
+// so nothing goes on computing and their folders are free for a rerun.
+TEST(Kill, AStudyKilledAloneTakesItsCaseRunsWithIt) {
+  const std::string base = vem::testing::scratch("kill_study_alone");
+  const std::string study = base + "/killtest.json";
+  std::ofstream(study) << kLongStudy;
+  const std::string cache = base + "/cache";
+  const pid_t pid = spawn({VEM_BINARY, "study", study, "--preset", "ci", "--cache", cache, "-J", "2"}, base + "/killed.log", true);
+  std::vector<pid_t> runs;
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while ((runs = children_of(pid)).size() < 2 && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_EQ(runs.size(), 2u) << "the study did not start its two case runs";
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // both are computing
+  ASSERT_TRUE(kill_and_reap(pid, false)) << "the study ended before it could be killed";
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  while (!(gone(runs[0]) && gone(runs[1])) && Clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (pid_t r : runs) {
+    EXPECT_TRUE(gone(r)) << "case run " << r << " outlived its study";
+    if (!gone(r)) kill(r, SIGKILL);
+  }
+  std::size_t folders = 0;
+  for (const auto& e : fs::directory_iterator(cache)) {
+    if (!e.is_directory()) continue;
+    ++folders;
+    const int fd = ::open((e.path() / ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+    EXPECT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0) << e.path() << " is still locked";
+    ::close(fd);
+  }
+  EXPECT_EQ(folders, 2u);
 }

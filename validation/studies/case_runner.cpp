@@ -1,11 +1,13 @@
 #include "case_runner.hpp"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -83,9 +85,15 @@ pid_t start(const Case& c, const std::string& dir, const RunnerOptions& o) {
   const std::string log = dir + "/vem.log";
   const std::string scene = dir + "/scene.in.json";
   const std::string argv0 = shown_binary(o.vem_binary);
+  const pid_t study = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
+    // A case run ends with the study that started it, however the study ends (SIGKILL of it
+    // alone included): an orphan would go on computing and holding its folder's lock, so a
+    // rerun of the study would be refused. Its folder resumes from its last checkpoint.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != study) _exit(1);  // the study was gone before the request took hold
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       dup2(fd, 1);
