@@ -3,6 +3,7 @@ add_executable(reproduce_tests
   test_crossengine.cpp
   test_laws.cpp
   test_report.cpp
+  test_snapshots.cpp
   test_studies.cpp
 )
 target_link_libraries(reproduce_tests PRIVATE vem_reproduce GTest::gtest_main)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <numeric>
 #include <set>
@@ -14,6 +15,7 @@
 namespace vem::reproduce {
 
 namespace an = vem::analysis;
+namespace fs = std::filesystem;
 using vem::studies::CaseResult;
 
 namespace {
@@ -132,6 +134,28 @@ const char* kStyle =
     "set datafile separator ','\nset key top left\nset grid\n";
 
 // fig1: CN(q) with its inflection.
+// The structures one run wrote (snapshots/*.data: LAMMPS data files, lengths in m), to be copied
+// into the figure's folder as snapshots/seed-N/: the packing a user can look at and reuse beside
+// its curve. One seed is enough to show; the others stay in the run folders.
+void choose_snapshots(const CaseResult& run, FigureResult& f) {
+  const fs::path dir = fs::path(run.dir) / "snapshots";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && e.path().extension() == ".data") names.push_back(e.path().filename().string());
+  if (names.empty()) return;
+  std::sort(names.begin(), names.end());
+  const std::string to = "snapshots/seed-" + std::to_string(run.c.seed) + "/";
+  std::string list;
+  for (const auto& n : names) {
+    f.copies[to + n] = (dir / n).string();
+    list += (list.empty() ? "" : ", ") + n;
+  }
+  f.notes.push_back("structures of seed " + std::to_string(run.c.seed) + " (LAMMPS data files, lengths in m): `" +
+                    f.figure + "/" + to + "` " + list);
+}
+
 FigureResult cn_curve(const std::vector<CaseResult>& runs, const PublishedValues& p, const DeriveOptions& o) {
   FigureResult f;
   const auto groups = groups_of(runs);
@@ -550,6 +574,11 @@ FigureResult derive_figure(const vem::studies::StudySpec& study, const ResultsBy
   f.figure = study.figure;
   f.caption = study.caption;
   f.derive = d;
+  if (d == "cn_curve") {  // the curve's own structures; the sweeps' figures show numbers, not packings
+    const auto& runs = own();
+    const auto first = std::find_if(runs.begin(), runs.end(), [](const CaseResult& r) { return !r.failed; });
+    if (first != runs.end()) choose_snapshots(*first, f);
+  }
   for (const auto& s : sources) {
     const auto it = results.find(s);
     if (it == results.end()) continue;

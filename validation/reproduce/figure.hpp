@@ -25,6 +25,8 @@ struct FigureResult {
   std::vector<Comparison> comparisons;
   std::vector<LawCheck> laws;
   std::vector<std::string> notes;
+  // Chosen structures: file in the figure folder -> the run's file it is copied from.
+  std::map<std::string, std::string> copies;
   double run_time = 0.0;  // s, wall time of the runs it uses (cumulative over resumes)
   std::size_t runs = 0;
 };

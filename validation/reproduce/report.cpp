@@ -32,6 +32,11 @@ std::string write_figure(const std::string& dir, const FigureResult& f) {
   const fs::path d = fs::path(dir) / f.figure;
   fs::create_directories(d);
   for (const auto& [name, text] : f.tables) std::ofstream(d / name) << text;
+  fs::remove_all(d / "snapshots");  // a former run's structures must not stay beside this one's
+  for (const auto& [name, from] : f.copies) {
+    fs::create_directories((d / name).parent_path());
+    fs::copy_file(from, d / name, fs::copy_options::overwrite_existing);
+  }
   if (f.gnuplot.empty()) return "no plot";
   std::ofstream(d / "plot.gp") << "# " << f.figure << ": " << f.caption << "\n"
                                << "set terminal svg size 900,600 dynamic enhanced\nset output 'plot.svg'\n"
