@@ -25,13 +25,14 @@ using vem::testing::slurp;
 
 namespace {
 
-// One case: N_S 250, n 0.5, checkpoints every 5 cycles; `positions` toggles per-cycle positions.
+// One case: N_S 250, n 0.5, checkpoints every 5 cycles, a snapshot at q 0.03 (cycle 6, before the
+// first checkpoint that a kill after 12 rows leaves); `positions` toggles per-cycle positions.
 std::string write_study(const std::string& dir, bool positions) {
   const std::string path = dir + "/tiny.json";
   std::ofstream(path) << R"({"figure": "tiny", "caption": "campaign test", "derive": "cn_curve",
     "scene": {"structural": {"count": 250, "volume_fraction": 0.4}, "voids": {"count": 125},
               "expansion": {"q_max": 1.3, "relaxation": {"mode": "fixed", "length": 20}},
-              "checkpoint_every": 5, "record": {"positions": )"
+              "checkpoint_every": 5, "record": {"snapshots": {"q": [0.03]}, "positions": )"
                       << (positions ? "true" : "false") << R"(}},
     "presets": {"paper": {"seeds": [4]}}})";
   return path;
@@ -135,6 +136,10 @@ TEST(Campaign, AKilledCaseCarriedToAFreshCacheResumesToTheUninterruptedCurve) {
   const fs::path resumed = only_case(dir + "/fresh");
   EXPECT_NE(slurp((resumed / "vem.log").string()).find("resumed at cycle"), std::string::npos);
   EXPECT_EQ(physics_rows(resumed / "curve.csv"), reference);
+  // The structure written before the kill was carried: the resumed run had passed its q.
+  EXPECT_EQ(slurp((resumed / "snapshots/q_0.0300.data").string()),
+            slurp((only_case(dir + "/full") / "snapshots/q_0.0300.data").string()));
+  EXPECT_FALSE(slurp((resumed / "snapshots/q_0.0300.data").string()).empty());
 
   // The case, now finished, saved again replaces its checkpoint by its curve; restored into an
   // empty cache it is reused, not run.

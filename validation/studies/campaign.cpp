@@ -101,11 +101,13 @@ bool copy_state(const fs::path& dir, const fs::path& tmp, CarriedCase& c, std::u
   } else {
     for (const char* f : kFinishedFiles)
       if (fs::exists(dir / f)) copy_checked(dir / f, tmp / f, max_bytes, c);
-    if (fs::is_directory(dir / "snapshots")) {
-      fs::create_directories(tmp / "snapshots");
-      for (const auto& e : fs::directory_iterator(dir / "snapshots"))
-        if (e.is_regular_file()) copy_checked(e.path(), tmp / "snapshots" / e.path().filename(), max_bytes, c);
-    }
+  }
+  // Either way the structures written so far: a resumed run does not write again those of the q
+  // it has passed.
+  if (fs::is_directory(dir / "snapshots")) {
+    fs::create_directories(tmp / "snapshots");
+    for (const auto& e : fs::directory_iterator(dir / "snapshots"))
+      if (e.is_regular_file()) copy_checked(e.path(), tmp / "snapshots" / e.path().filename(), max_bytes, c);
   }
   c.curve_rows = curve_rows(tmp);
   return true;
