@@ -61,7 +61,7 @@ TEST(RunsEngine, AnUnfinishedCaseIsReportedWithHowFarThatEngineGot) {
   const std::string dir = vem::testing::scratch("runs_engine_progress");
   const auto cases = vem::studies::expand_cases(vem::studies::load_study(kRoot + "/studies/fig1.json"), "ci");
   ASSERT_EQ(cases.size(), 3u);
-  // Seed 1 holds a checkpoint and three cycles of curve; seed 2 is still growing; seed 3 never ran.
+  // Seed 1 holds a checkpoint and curve rows up to cycle 2; seed 2 is still growing; seed 3 never ran.
   const std::string engine = "0123456789abcdef";
   const std::string one = dir + "/cache/" + cases[0].scene_hash + "-" + engine;
   fs::create_directories(one);
@@ -72,7 +72,7 @@ TEST(RunsEngine, AnUnfinishedCaseIsReportedWithHowFarThatEngineGot) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   const std::string report = slurp(dir + "/out/REPORT.md");
   EXPECT_NE(report.find("seed 1: not finished by engine " + engine + " in " + dir +
-                        "/cache: at cycle 3 (q 0.0150), resumable from its checkpoint"),
+                        "/cache: at cycle 2 (q 0.0150), resumable from its checkpoint"),
             std::string::npos) << report;
   EXPECT_NE(report.find("seed 2: not finished by engine " + engine + " in " + dir +
                         "/cache: started, still in its growth steps"),

@@ -101,7 +101,7 @@ int run(const ReproduceArgs& a, const std::string& command_line) {
         if (r.failed) {
           const auto p = vem::studies::run_progress(r.dir);
           char at[96];
-          std::snprintf(at, sizeof at, "at cycle %zu (q %.4f), resumable from its checkpoint", p.cycles, p.q);
+          std::snprintf(at, sizeof at, "at cycle %zu (q %.4f), resumable from its checkpoint", p.last_cycle, p.q);
           const std::string how = p.checkpoint ? std::string(at)
                                   : p.started  ? std::string("started, still in its growth steps (no checkpoint)")
                                                : std::string("not run");

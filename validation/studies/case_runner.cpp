@@ -151,7 +151,8 @@ RunProgress run_progress(const std::string& dir) {
     }
   if (!last.empty()) {
     const auto comma = last.find(',');
-    p.q = std::strtod(last.c_str() + comma + 1, nullptr);  // cycle,q,...
+    p.last_cycle = std::strtoull(last.c_str(), nullptr, 10);  // cycle,q,...
+    p.q = std::strtod(last.c_str() + comma + 1, nullptr);
   }
   return p;
 }

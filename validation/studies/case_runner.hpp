@@ -47,6 +47,7 @@ struct RunProgress {
   bool started = false;         // the folder exists
   bool checkpoint = false;      // it holds a checkpoint to resume from
   std::size_t cycles = 0;       // rows of its curve.csv
+  std::size_t last_cycle = 0;   // the cycle of its last row (row 0 is cycle 0, after growth)
   double q = 0.0;               // of the last row
 };
 RunProgress run_progress(const std::string& dir);
