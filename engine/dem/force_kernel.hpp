@@ -99,9 +99,11 @@ inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_
     };
   };
   const auto rows_cost = cost_of(ctx.neighbors.offsets());
+  // Every pass splits each species' run alike, so a thread's particles stay in its cache.
+  const Segments runs = ctx.neighbors.runs().in_blocks(kRows);
   if (ctx.neighbors.kind() == ListKind::full) {
     parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, nullptr); },
-                        rows_cost, min_blocks);
+                        rows_cost, min_blocks, runs);
     return;
   }
   // Half list. Pass 1: each pair once, in the row that holds it. Pass 2: particle j takes
@@ -111,7 +113,7 @@ inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_
   pair_scale.resize(ctx.neighbors.entries());
   double* scale = pair_scale.data();
   parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, scale); },
-                      rows_cost, min_blocks);
+                      rows_cost, min_blocks, runs);
   const Vec3* position = ctx.state.position.data();
   Vec3* force = ctx.state.force.data();
   const std::uint32_t* indices = ctx.neighbors.indices().data();
@@ -124,7 +126,7 @@ inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_
       const std::uint32_t k = partners[m], j = indices[k];
       force[j] -= ctx.box.min_image(position[owners[k]] - position[j]) * scale[k];
     }
-  }, cost_of(ctx.neighbors.partner_offsets()), min_blocks);
+  }, cost_of(ctx.neighbors.partner_offsets()), min_blocks, runs);
 }
 
 // Frictional: adds the shear spring (one per list entry, in `springs`) and the torques.

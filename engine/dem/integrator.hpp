@@ -5,7 +5,11 @@
 // and the same for rotation (torque, 1/I) when present, with local damping applied to torque as
 // PFC does and viscous damping to translation only (as LIGGGHTS' fix viscous).
 // Returns the kinetic energy at step n from the mean of the two half-step velocities (J),
-// summed in fixed blocks so the value does not depend on the thread count.
+// summed in fixed blocks so the value does not depend on the thread count, and the neighbour
+// list's rebuild measure at x(n+1): the largest displacement plus growth since its last build
+// (m), the same number NeighborList::needs_rebuild computes, here without a pass of its own.
+#include <algorithm>
+#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -21,13 +25,29 @@ double rotational_acceleration(const Damping& damping, double t, double w, doubl
   else return damping.acceleration(t, w, inv_inertia);
 }
 
+struct StepSums {
+  double kinetic_energy = 0.0;  // J
+  double moved = 0.0;           // m, max over particles of |x - x_0| + (r - r_0)
+  StepSums& operator+=(const StepSums& o) {
+    kinetic_energy += o.kinetic_energy;
+    moved = moved < o.moved ? o.moved : moved;
+    return *this;
+  }
+};
+
 template <class Damping>
-double integrate(StepContext& ctx, const Damping& damping, std::vector<double>& scratch) {
+StepSums integrate(StepContext& ctx, const Damping& damping, std::vector<StepSums>& scratch) {
   ParticleState& s = ctx.state;
   const double dt = ctx.dt;
   const bool rotation = s.has_rotation();
-  return blocked_reduce(s.size(), 0.0, scratch, [&](std::size_t begin, std::size_t end) {
+  const Vec3* reference = ctx.neighbors.reference_positions().data();
+  const double* reference_radius = ctx.neighbors.reference_radii().data();
+  // A list never built (or built for other particles) has nothing to measure from: rebuild.
+  const bool tracked = ctx.neighbors.reference_positions().size() == s.size() &&
+                       ctx.neighbors.reference_radii().size() == s.size();
+  return blocked_reduce(s.size(), StepSums{}, scratch, ctx.neighbors.runs(), [&](std::size_t begin, std::size_t end) {
     double twice_ke = 0.0;
+    double moved = 0.0;
     for (std::size_t i = begin; i < end; ++i) {
       const double im = s.inv_mass[i];
       const Vec3 v = s.velocity[i];
@@ -38,7 +58,12 @@ double integrate(StepContext& ctx, const Damping& damping, std::vector<double>& 
       const Vec3 mid = (v + vn) * 0.5;
       twice_ke += dot(mid, mid) / im;
       s.velocity[i] = vn;
-      s.position[i] = ctx.box.wrap(s.position[i] + vn * dt);
+      const Vec3 x = ctx.box.wrap(s.position[i] + vn * dt);
+      s.position[i] = x;
+      if (tracked)
+        moved = std::max(moved, norm(ctx.box.min_image(x - reference[i])) + (s.radius[i] - reference_radius[i]));
+      else
+        moved = std::numeric_limits<double>::infinity();
       if (rotation) {
         const double ii = s.inv_inertia[i];
         const Vec3 w = s.angular_velocity[i];
@@ -51,7 +76,7 @@ double integrate(StepContext& ctx, const Damping& damping, std::vector<double>& 
         s.angular_velocity[i] = wn;
       }
     }
-    return 0.5 * twice_ke;
+    return StepSums{0.5 * twice_ke, moved};
   });
 }
 

@@ -49,6 +49,9 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
     g.r_max = std::max(g.r_max, state.radius[i]);
   }
   const double edges[3] = {box.edges().x, box.edges().y, box.edges().z};
+  // Rounding a coordinate in [0, l) to float moves it by at most l 2^-24, so a separation's
+  // length by at most sqrt(3) l 2^-23 and a radius sum by at most l 2^-24: l 2^-21 covers both.
+  margin_ = std::ldexp(std::max({edges[0], edges[1], edges[2]}), -21);
   std::size_t first = 0;
   for (auto& g : grids_) {
     g.first = first;
@@ -81,7 +84,9 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
     // start[c] is the next free slot of cell c during the fill, and start[c + 1] after it.
     const std::uint32_t slot = g.start[cell_of[i]]++;
     visit_[g.first + slot] = static_cast<std::uint32_t>(i);
-    g.packed[slot] = {state.position[i], state.radius[i]};
+    const Vec3& x = state.position[i];
+    g.packed[slot] = {static_cast<float>(x.x), static_cast<float>(x.y), static_cast<float>(x.z),
+                      static_cast<float>(state.radius[i])};
   }
   for (auto& g : grids_) {
     if (g.count == 0) continue;
@@ -101,11 +106,16 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
 std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
                                    std::vector<std::uint32_t>& out, std::size_t pos) const {
   const Vec3 xi = state.position[i];
-  const double ri = state.radius[i];
+  // The candidates' positions and radii are floats (Grid::Entry): row i's own are rounded the
+  // same way, so both rows of a pair see the same separation, and the cut is widened by margin_,
+  // which bounds the rounding: every pair closer than r_i + r_j + skin is listed, and the few
+  // listed beyond it are never in contact (the force kernel tests the exact separation).
+  const Vec3 xi_f{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)};
+  const double ri = static_cast<float>(state.radius[i]);
   const std::uint8_t a = state.species[i];
   const double r_max_a = grids_[a].r_max;
   const std::uint32_t self = static_cast<std::uint32_t>(i);
-  const double cut0 = ri + skin_;
+  const double cut0 = ri + skin_ + margin_;
   constexpr std::uint32_t kNever = 0xffffffffu;
   // Appends the kept candidates of packed[begin, end): within the cut, and either at or after
   // `free_from` or allowed by index (j > i, or j < i when `keep_lower`). Branch-free: every
@@ -117,7 +127,7 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
     const Grid::Entry* packed = g.packed.data();
     const std::uint32_t* who = visit_.data() + g.first;
     for (std::uint32_t k = begin; k < end; ++k) {
-      const Vec3 d = box.min_image(xi - packed[k].position);
+      const Vec3 d = box.min_image(xi_f - Vec3{packed[k].x, packed[k].y, packed[k].z});
       const double cut = cut0 + packed[k].radius;
       const std::uint32_t j = who[k];
       dst[pos] = j;
@@ -195,6 +205,7 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
 
 void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   const std::size_t n = state.size();
+  runs_ = Segments::of_species(state.species);
   bin(state, box);
   const int threads = n >= static_cast<std::size_t>(kParallelMin) ? thread_count() : 1;
   thread_rows_.resize(static_cast<std::size_t>(threads));
@@ -209,28 +220,42 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
     const int t = 0;
 #endif
     // Rows are scanned cell by cell (consecutive rows share their candidates in cache) and
-    // written to this thread's buffer; the list is then assembled in particle order.
-    const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-    const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+    // written to this thread's buffer; the list is then assembled in particle order. Each thread
+    // takes the same share of every grid's cells: rows of one species cost about the same (an S
+    // row tests about three times the candidates of a V row in the dense state), and the first
+    // share of every grid's cells (z-major) is about the first share of every species' Morton
+    // order, where the force passes put the same thread (Segments).
     auto& rows = thread_rows_[static_cast<std::size_t>(t)];
     std::size_t pos = 0;
-    for (std::size_t v = begin; v < end; ++v) {
-      const std::size_t i = visit_[v];
-      row_start_[i] = static_cast<std::uint32_t>(pos);
-      row_thread_[i] = static_cast<std::uint8_t>(t);
-      pos = scan_row(i, state, box, rows, pos);
-      offsets_[i + 1] = static_cast<std::uint32_t>(pos) - row_start_[i];
+    for (const Grid& g : grids_) {
+      const std::size_t begin = g.first + g.count * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+      const std::size_t end = g.first + g.count * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+      for (std::size_t v = begin; v < end; ++v) {
+        const std::size_t i = visit_[v];
+        row_start_[i] = static_cast<std::uint32_t>(pos);
+        row_thread_[i] = static_cast<std::uint8_t>(t);
+        pos = scan_row(i, state, box, rows, pos);
+        offsets_[i + 1] = static_cast<std::uint32_t>(pos) - row_start_[i];
+      }
     }
   }
   offsets_[0] = 0;
   for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
   indices_.resize(offsets_[n]);
   owners_.resize(offsets_[n]);
-  parallel_for(n, [&](std::size_t i) {
-    const std::uint32_t* src = thread_rows_[row_thread_[i]].data() + row_start_[i];
-    std::copy(src, src + (offsets_[i + 1] - offsets_[i]), indices_.begin() + offsets_[i]);
-    std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
-  });
+  constexpr std::size_t kRows = 64;
+  const std::size_t blocks = (n + kRows - 1) / kRows;
+  parallel_for_blocks(
+      blocks,
+      [&](std::size_t b) {
+        for (std::size_t i = b * kRows; i < std::min(n, (b + 1) * kRows); ++i) {
+          const std::uint32_t* src = thread_rows_[row_thread_[i]].data() + row_start_[i];
+          std::copy(src, src + (offsets_[i + 1] - offsets_[i]), indices_.begin() + offsets_[i]);
+          std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
+        }
+      },
+      [&](std::size_t b) { return static_cast<std::size_t>(offsets_[std::min(n, b * kRows)]) + b * kRows; },
+      threads > 1 ? 1 : static_cast<long long>(blocks) + 1, runs_.in_blocks(kRows));
   if (kind_ == ListKind::half) build_partners();
   else {
     partner_offsets_.clear();

@@ -9,7 +9,8 @@
 //   and hands the reaction to j through that index, again with no atomics and in a fixed order.
 // Either way forces do not depend on the thread count.
 //
-// Pair (i, j) is listed when |x_i - x_j| < r_i + r_j + skin at build time. The list stays valid
+// Pair (i, j) is listed when |x_i - x_j| < r_i + r_j + skin at build time (and may be up to
+// margin() beyond: the scan reads float copies of the positions). The list stays valid
 // while max_i (|x_i - x_i,0| + (r_i - r_i,0)) < skin / 2: growth counts like displacement.
 //
 // Radius ratios from 1:200 (voids start at 0.005 r_S) to 3:1 are handled without cells of the
@@ -24,6 +25,7 @@
 #include <vector>
 
 #include "box.hpp"
+#include "parallel.hpp"
 #include "particles.hpp"
 
 namespace vem::dem {
@@ -35,6 +37,9 @@ class NeighborList {
   explicit NeighborList(double skin = 0.0, ListKind kind = ListKind::full) : skin_(skin), kind_(kind) {}
 
   double skin() const { return skin_; }
+  // Pairs are listed when closer than r_i + r_j + skin + margin() in the float copy the scan reads
+  // (m, l_max 2^-21 for the box's longest edge l_max): every pair within r_i + r_j + skin is.
+  double margin() const { return margin_; }
   ListKind kind() const { return kind_; }
   void set_skin(double skin) { skin_ = skin; }
 
@@ -59,6 +64,12 @@ class NeighborList {
     return {partners_.data() + partner_offsets_[j], partners_.data() + partner_offsets_[j + 1]};
   }
   std::size_t entries() const { return indices_.size(); }
+  // The runs of one species in particle order at the last build: every threaded loop over
+  // particles splits them alike (parallel.hpp).
+  const Segments& runs() const { return runs_; }
+  // Positions and radii at the last build, for the rebuild rule.
+  const std::vector<Vec3>& reference_positions() const { return reference_position_; }
+  const std::vector<double>& reference_radii() const { return reference_radius_; }
   std::size_t builds() const { return builds_; }
   std::size_t memory_bytes() const;  // heap held by the list and its grids
 
@@ -70,9 +81,9 @@ class NeighborList {
     std::vector<std::uint32_t> start;  // size cells + 1, into `packed`
     std::size_t first = 0;             // this grid's members are visit_[first, first + count)
     // Position and radius in member order: a cell's candidates are read from contiguous memory.
+    // Floats (16 bytes, not 32): the scan widens its cut by margin_ to cover the rounding.
     struct Entry {
-      Vec3 position;
-      double radius;
+      float x, y, z, radius;
     };
     std::vector<Entry> packed;
     std::size_t count = 0;
@@ -86,6 +97,7 @@ class NeighborList {
   void build_partners();
 
   double skin_;
+  double margin_ = 0.0;  // m, bound on the float rounding of a separation plus a radius sum
   ListKind kind_;
   std::vector<Grid> grids_;
   std::vector<std::vector<std::uint32_t>> thread_rows_;
@@ -99,6 +111,7 @@ class NeighborList {
   std::vector<std::uint32_t> partners_;          // entries, grouped by partner
   std::vector<Vec3> reference_position_;
   std::vector<double> reference_radius_;
+  Segments runs_;
   std::size_t builds_ = 0;
 };
 

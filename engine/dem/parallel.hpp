@@ -3,6 +3,7 @@
 // thread count: the range is cut into fixed blocks (independent of the number of threads), each
 // block is reduced in index order, and the block results are combined serially in block order.
 // A run is therefore bit-identical on 1 or 2 threads, which the resume test relies on.
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -27,13 +28,58 @@ void parallel_for(std::size_t n, Body&& body, long long min_parallel = kParallel
   for (long long i = 0; i < count; ++i) body(static_cast<std::size_t>(i));
 }
 
+// Runs of particles that every loop splits alike among threads. The protocol stores particles
+// species by species, each species in Morton order, so the first half of every species lies in
+// about the same half of the box (the Morton curve's first half is z < l_z / 2). A loop that cut
+// [0, n) in halves would give one thread most of the first species and the other the rest: with a
+// half list every S-V pair sits in an S row and its reaction in a V row, so the two threads would
+// trade those particles' cache lines at every pass. Taking the same share of every run keeps the
+// particles a thread computes forces for, integrates and lists in its own cache.
+struct Segments {
+  static constexpr std::size_t kMax = 8;  // more runs than this: species mixed in memory, one run
+  std::size_t bounds[kMax + 1] = {0, 0};  // run s is [bounds[s], bounds[s + 1])
+  std::size_t count = 0;
+
+  static Segments whole(std::size_t n) {
+    Segments s;
+    s.bounds[1] = n;
+    s.count = n > 0 ? 1 : 0;
+    return s;
+  }
+  // The runs of equal species ids.
+  template <class Species>
+  static Segments of_species(const Species& species) {
+    Segments s;
+    const std::size_t n = species.size();
+    if (n == 0) return s;
+    for (std::size_t i = 1; i < n; ++i)
+      if (species[i] != species[i - 1]) {
+        if (s.count + 1 == kMax) return whole(n);
+        s.bounds[++s.count] = i;
+      }
+    s.bounds[++s.count] = n;
+    return s;
+  }
+  // The same runs in blocks of `block` particles: a block belongs to the run holding its first
+  // particle.
+  Segments in_blocks(std::size_t block) const {
+    Segments b;
+    for (std::size_t k = 1; k <= count; ++k) {
+      const std::size_t end = (bounds[k] + block - 1) / block;
+      if (end > b.bounds[b.count]) b.bounds[++b.count] = end;
+    }
+    return b;
+  }
+};
+
 // body(b) for blocks b in [0, blocks) whose costs differ (a half list puts every S-V pair in the
-// rows of one species and their reactions in the other's): each thread takes one contiguous run
-// of blocks holding an equal share of the cost, so the particles a thread touches stay in its
-// cache from pass to pass. `cost_before(b)` is the cost of blocks [0, b), non-decreasing.
-// Each block writes only its own particles, so the result does not depend on the split.
+// rows of one species and their reactions in the other's): in every run of `runs` (in blocks),
+// each thread takes one contiguous stretch of blocks holding an equal share of that run's cost.
+// `cost_before(b)` is the cost of blocks [0, b), non-decreasing. Each block writes only its own
+// particles, so the result does not depend on the split.
 template <class Body, class CostBefore>
-void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_before, long long min_parallel) {
+void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_before, long long min_parallel,
+                         const Segments& runs) {
   const long long count = static_cast<long long>(blocks);
   if (count < min_parallel) {
     for (std::size_t b = 0; b < blocks; ++b) body(b);
@@ -46,41 +92,56 @@ void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_befo
     t = omp_get_thread_num();
     threads = omp_get_num_threads();
 #endif
-    const double total = static_cast<double>(cost_before(blocks));
-    // First block whose cost-before reaches share * total (binary search).
-    auto first_at = [&](int share) {
-      const double target = total * share / threads;
-      std::size_t lo = 0, hi = blocks;
-      while (lo < hi) {
-        const std::size_t mid = lo + (hi - lo) / 2;
-        if (static_cast<double>(cost_before(mid)) < target) lo = mid + 1;
-        else hi = mid;
-      }
-      return lo;
-    };
-    const std::size_t begin = t == 0 ? 0 : first_at(t);
-    const std::size_t end = t + 1 == threads ? blocks : first_at(t + 1);
-    for (std::size_t b = begin; b < end; ++b) body(b);
+    for (std::size_t r = 0; r < runs.count; ++r) {
+      const std::size_t r_begin = runs.bounds[r], r_end = std::min(runs.bounds[r + 1], blocks);
+      const double before = static_cast<double>(cost_before(r_begin));
+      const double total = static_cast<double>(cost_before(r_end)) - before;
+      // First block of the run whose cost-before reaches share of the run's cost (binary search).
+      auto first_at = [&](int share) {
+        const double target = before + total * share / threads;
+        std::size_t lo = r_begin, hi = r_end;
+        while (lo < hi) {
+          const std::size_t mid = lo + (hi - lo) / 2;
+          if (static_cast<double>(cost_before(mid)) < target) lo = mid + 1;
+          else hi = mid;
+        }
+        return lo;
+      };
+      const std::size_t begin = t == 0 ? r_begin : first_at(t);
+      const std::size_t end = t + 1 == threads ? r_end : first_at(t + 1);
+      for (std::size_t b = begin; b < end; ++b) body(b);
+    }
   }
+}
+
+template <class Body, class CostBefore>
+void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_before, long long min_parallel) {
+  parallel_for_blocks(blocks, body, cost_before, min_parallel, Segments::whole(blocks));
 }
 
 // Reduces block(begin, end) -> T over fixed blocks; T needs `T += T`. `partial` is scratch kept
 // by the caller so that a per-step reduction allocates nothing once warm.
 template <class T, class Block>
-T blocked_reduce(std::size_t n, T zero, std::vector<T>& partial, Block&& block) {
+T blocked_reduce(std::size_t n, T zero, std::vector<T>& partial, const Segments& runs, Block&& block) {
   const std::size_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
   if (blocks <= 1) return n == 0 ? zero : block(std::size_t{0}, n);
   partial.assign(blocks, zero);
-  const long long count = static_cast<long long>(blocks);
-#pragma omp parallel for schedule(static) if (n >= static_cast<std::size_t>(kParallelMin))
-  for (long long b = 0; b < count; ++b) {
-    const std::size_t begin = static_cast<std::size_t>(b) * kReductionBlock;
+  auto one = [&](std::size_t b) {
+    const std::size_t begin = b * kReductionBlock;
     const std::size_t end = begin + kReductionBlock < n ? begin + kReductionBlock : n;
-    partial[static_cast<std::size_t>(b)] = block(begin, end);
-  }
+    partial[b] = block(begin, end);
+  };
+  // Every block costs the same; each thread takes its share of every run (Segments).
+  const long long min_blocks = n >= static_cast<std::size_t>(kParallelMin) ? 1 : static_cast<long long>(blocks) + 1;
+  parallel_for_blocks(blocks, one, [](std::size_t b) { return b; }, min_blocks, runs.in_blocks(kReductionBlock));
   T total = zero;
   for (const T& p : partial) total += p;
   return total;
+}
+
+template <class T, class Block>
+T blocked_reduce(std::size_t n, T zero, std::vector<T>& partial, Block&& block) {
+  return blocked_reduce(n, zero, partial, Segments::whole(n), block);
 }
 
 template <class T, class Block>

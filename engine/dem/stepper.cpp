@@ -70,11 +70,16 @@ class StepperImpl final : public Stepper {
                  std::uint64_t& done) override {
     double ke = 0.0;
     done = 0;
+    // The state may have been edited since the last call: the first step asks the list itself.
+    bool due = stale_ || ctx.neighbors.needs_rebuild(ctx.state, ctx.box);
+    const double limit = ctx.neighbors.skin() / 2;
     for (std::uint64_t n = 0; n < steps; ++n, ++done) {
-      if (stale_ || ctx.neighbors.needs_rebuild(ctx.state, ctx.box)) rebuild(ctx);
+      if (due) rebuild(ctx);
       if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
       else compute_forces(ctx, Shear{}, pair_scale_);
-      ke = integrate(ctx, damping_, scratch_);
+      const StepSums sums = integrate(ctx, damping_, scratch_);
+      ke = sums.kinetic_energy;
+      due = sums.moved >= limit;  // NeighborList::needs_rebuild's rule, measured in the update
       if (!(ke <= max_kinetic_energy)) {  // also catches NaN
         ++done;
         elapsed_ = static_cast<double>(done) * ctx.dt;
@@ -120,7 +125,7 @@ class StepperImpl final : public Stepper {
   SpringStore store_;
   std::vector<SpringRecord> pending_;
   bool have_pending_ = false;
-  std::vector<double> scratch_;
+  std::vector<StepSums> scratch_;
   std::vector<double> pair_scale_;  // half list: one force scale per entry
 };
 

@@ -13,6 +13,7 @@ add_executable(engine_tests
   test_fire.cpp
   test_spatial_order.cpp
   test_subnormals.cpp
+  test_parallel.cpp
 )
 target_link_libraries(engine_tests PRIVATE vem_dem GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -59,8 +59,26 @@ bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
 }
 
-void expect_thread_independent(const EngineConfig& cfg) {
-  const ParticleState st = dense_scene();
+// The same particles stored species by species (all of species 0, then species 1), as the
+// protocol stores them: the threaded loops then split each species' run alike (Segments).
+ParticleState species_blocked(const ParticleState& mixed) {
+  ParticleState st;
+  for (std::uint8_t sp = 0; sp < 2; ++sp)
+    for (std::size_t i = 0; i < mixed.size(); ++i)
+      if (mixed.species[i] == sp) {
+        st.position.push_back(mixed.position[i]);
+        st.velocity.push_back(mixed.velocity[i]);
+        st.radius.push_back(mixed.radius[i]);
+        st.species.push_back(sp);
+      }
+  return st;
+}
+
+void expect_thread_independent(const EngineConfig& cfg, bool blocked = false) {
+  const ParticleState st = blocked ? species_blocked(dense_scene()) : dense_scene();
+  if (blocked) {
+    EXPECT_EQ(Segments::of_species(st.species).count, 2u);
+  }
   ASSERT_GT(st.size(), 4096u);
 #ifdef _OPENMP
   const int saved = omp_get_max_threads();
@@ -88,6 +106,27 @@ void expect_thread_independent(const EngineConfig& cfg) {
 TEST(Determinism, FrictionlessUndampedOneVersusTwoThreads) {
   const std::vector<Species> sp = {{"a", 1000.0, 1e5, 0.0, 0.0}, {"b", 1500.0, 6e4, 0.0, 0.0}};
   expect_thread_independent(make_config(sp, PeriodicBox::cube(22.0), 0.1, DampingKind::none, 0, 0.4));
+}
+
+TEST(Determinism, SpeciesInBlocksOneVersusTwoThreads) {
+  const std::vector<Species> sp = {{"a", 1000.0, 1e5, 0.0, 0.0}, {"b", 1500.0, 6e4, 0.0, 0.0}};
+  expect_thread_independent(make_config(sp, PeriodicBox::cube(22.0), 0.1, DampingKind::none, 0, 0.4), true);
+}
+
+// The stepper decides rebuilds from the displacement measured in the integrator's pass; a call
+// of one step at a time asks NeighborList::needs_rebuild instead. Both must rebuild at the same
+// steps: same builds, same bits.
+TEST(Determinism, RebuildRuleInTheUpdateIsTheListsOwn) {
+  const std::vector<Species> sp = {{"a", 1000.0, 1e5, 0.0, 0.0}, {"b", 1500.0, 6e4, 0.0, 0.0}};
+  const EngineConfig cfg = make_config(sp, PeriodicBox::cube(22.0), 0.1, DampingKind::none, 0, 0.4);
+  const ParticleState st = species_blocked(dense_scene());
+  System whole(cfg, st), stepped(cfg, st);
+  whole.advance(300);
+  for (int k = 0; k < 300; ++k) stepped.advance(1);
+  EXPECT_GT(whole.neighbors().builds(), 3u);
+  EXPECT_EQ(whole.neighbors().builds(), stepped.neighbors().builds());
+  EXPECT_TRUE(same_bits(whole.state().position, stepped.state().position));
+  EXPECT_TRUE(same_bits(whole.state().velocity, stepped.state().velocity));
 }
 
 TEST(Determinism, FrictionalLocalDampingOneVersusTwoThreads) {

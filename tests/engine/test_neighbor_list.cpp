@@ -174,8 +174,9 @@ TEST(NeighborList, MatchesBruteForceAtRatio3to1WithGrowth) {
 class ListKinds : public ::testing::TestWithParam<ListKind> {};
 
 TEST_P(ListKinds, ListsEveryPairWithinCutoffAtBuild) {
-  // Directly on NeighborList: after build, (i, j) is listed iff |d| < r_i + r_j + skin, and
-  // needs_rebuild trips exactly when displacement plus growth reaches skin / 2.
+  // Directly on NeighborList: after build, (i, j) is listed if |d| < r_i + r_j + skin and not if
+  // |d| >= r_i + r_j + skin + margin (the float copy's rounding bound), and needs_rebuild trips
+  // exactly when displacement plus growth reaches skin / 2.
   const PeriodicBox box = PeriodicBox::cube(10.0);
   Random rng(99);
   ParticleState st = test::random_scene(rng, box, {{0, 0.4, 200}, {1, 0.05, 300}, {2, 1.2, 4}}, 0.0, 0.0);
@@ -185,16 +186,26 @@ TEST_P(ListKinds, ListsEveryPairWithinCutoffAtBuild) {
   EXPECT_TRUE(list.needs_rebuild(st, box));
   list.build(st, box);
   EXPECT_FALSE(list.needs_rebuild(st, box));
-  std::size_t inside_pairs = 0;
+  EXPECT_EQ(list.margin(), std::ldexp(10.0, -21));  // l_max 2^-21: 3e-5 of this skin
+  std::size_t inside_pairs = 0, near_pairs = 0;
   for (std::uint32_t i = 0; i < st.size(); ++i)
     for (std::uint32_t j = i + 1; j < st.size(); ++j) {
       const Vec3 d = test::nearest_image(st.position[i] - st.position[j], box.edges());
       const double cut = st.radius[i] + st.radius[j] + skin;
       const bool inside = dot(d, d) < cut * cut;
-      EXPECT_EQ(listed(list, i, j), inside) << i << "-" << j;
+      const bool near = dot(d, d) < (cut + list.margin()) * (cut + list.margin());
+      if (inside) {
+        EXPECT_TRUE(listed(list, i, j)) << i << "-" << j;
+      }
+      if (!near) {
+        EXPECT_FALSE(listed(list, i, j)) << i << "-" << j;
+      }
       inside_pairs += inside;
+      near_pairs += near;
     }
-  EXPECT_EQ(list.entries(), GetParam() == ListKind::full ? 2 * inside_pairs : inside_pairs);
+  const std::size_t per_pair = GetParam() == ListKind::full ? 2 : 1;
+  EXPECT_GE(list.entries(), per_pair * inside_pairs);
+  EXPECT_LE(list.entries(), per_pair * near_pairs);
   EXPECT_GT(inside_pairs, 100u);
   expect_well_formed(list);
   // Displacement just under skin/2 keeps the list; displacement + growth reaching it does not.

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "dem/rng.hpp"
+#include "dem/spatial_order.hpp"
 #include "placement.hpp"
 #include "scene_json.hpp"
 
@@ -57,6 +58,48 @@ vem::dem::ParticleState prepare_state(const vem::protocol::Scene& s, double q) {
   sys.set_species_radius(1, q * r_s);
   relax(50);
   return sys.state();
+}
+
+vem::dem::ParticleState tile_state(const vem::dem::ParticleState& st, vem::dem::Vec3 small, int k,
+                                   const vem::dem::PeriodicBox& big) {
+  vem::dem::ParticleState out;
+  std::vector<vem::dem::Vec3> centres;
+  std::vector<double> radii;
+  std::vector<vem::dem::Vec3> velocity;
+  std::vector<std::size_t> species_end;
+  std::uint8_t species_count = 0;
+  for (auto s : st.species) species_count = std::max<std::uint8_t>(species_count, static_cast<std::uint8_t>(s + 1));
+  for (std::uint8_t sp = 0; sp < species_count; ++sp) {
+    const std::size_t first = centres.size();
+    for (int cz = 0; cz < k; ++cz)
+      for (int cy = 0; cy < k; ++cy)
+        for (int cx = 0; cx < k; ++cx)
+          for (std::size_t i = 0; i < st.size(); ++i) {
+            if (st.species[i] != sp) continue;
+            const vem::dem::Vec3 shift{cx * small.x, cy * small.y, cz * small.z};
+            centres.push_back(big.wrap_any(st.position[i] + shift));
+            radii.push_back(st.radius[i]);
+            velocity.push_back(st.velocity.empty() ? vem::dem::Vec3{} : st.velocity[i]);
+            out.species.push_back(sp);
+          }
+    // Morton order of this species in the large box; velocities follow their particles.
+    std::vector<vem::dem::Vec3> c(centres.begin() + static_cast<std::ptrdiff_t>(first), centres.end());
+    const auto order = vem::dem::morton_order(c, big);
+    std::vector<vem::dem::Vec3> cs, vs;
+    std::vector<double> rs;
+    for (std::uint32_t o : order) {
+      cs.push_back(centres[first + o]);
+      vs.push_back(velocity[first + o]);
+      rs.push_back(radii[first + o]);
+    }
+    std::copy(cs.begin(), cs.end(), centres.begin() + static_cast<std::ptrdiff_t>(first));
+    std::copy(vs.begin(), vs.end(), velocity.begin() + static_cast<std::ptrdiff_t>(first));
+    std::copy(rs.begin(), rs.end(), radii.begin() + static_cast<std::ptrdiff_t>(first));
+  }
+  out.position = std::move(centres);
+  out.radius = std::move(radii);
+  out.velocity = std::move(velocity);
+  return out;
 }
 
 }  // namespace vem::bench

@@ -23,6 +23,13 @@ vem::protocol::Scene bench_scene(const BenchScene& b);
 // Particles at void radius q (m): positions, velocities, radii, species.
 vem::dem::ParticleState prepare_state(const vem::protocol::Scene& scene, double q);
 
+// `k` x `k` x `k` copies of a periodic state whose box has edges `small` (m), in the box `big`
+// (edges k times `small`): the same contacts per particle at k^3 times N, a dense state at 1e6
+// particles without relaxing one. Species stay in blocks (the copies of species 0 first), each
+// in Morton order of the large box, as the protocol's placement stores them.
+vem::dem::ParticleState tile_state(const vem::dem::ParticleState& st, vem::dem::Vec3 small, int k,
+                                   const vem::dem::PeriodicBox& big);
+
 // The engine configuration of a scene with the given damping (local or viscous).
 vem::dem::EngineConfig bench_config(const vem::protocol::Scene& scene, vem::dem::DampingKind damping);
 

@@ -92,7 +92,8 @@ void BM_Integrator(benchmark::State& state) {
   ParticleState st = sys.state();
   NeighborList list(sys.config().skin);
   StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
-  std::vector<double> scratch;
+  list.build(st, sys.box());  // the update also measures displacements from the list's build
+  std::vector<StepSums> scratch;
   const LocalDamping damping{0.7};
   for (auto _ : state) benchmark::DoNotOptimize(integrate(ctx, damping, scratch));
   state.SetItemsProcessed(state.iterations() * state.range(0));

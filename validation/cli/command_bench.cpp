@@ -35,6 +35,7 @@ struct BenchArgs {
   std::vector<int> threads = {1, 2};
   std::vector<int> ranks = {1, 2};
   double skin = 0.0;  // LIGGGHTS; empty or no liggghts on PATH: engine only
+  int tile = 1;       // the prepared states, k x k x k copies
 };
 
 struct Sample {
@@ -53,11 +54,20 @@ double median(std::vector<double> v) {
 }
 
 int run(const BenchArgs& a, const std::string& command_line) {
-  const auto scene = vem::bench::bench_scene({a.structural, a.voids, 0.4, 1, a.skin});
+  const auto small = vem::bench::bench_scene({a.structural, a.voids, 0.4, 1, a.skin});
   std::cerr << "preparing states (N_S " << a.structural << ", N_V " << a.voids << ") ...\n";
-  const std::map<std::string, vem::dem::ParticleState> states = {
-      {"early q 0.1", vem::bench::prepare_state(scene, 0.1)},
-      {"dense q 1.0", vem::bench::prepare_state(scene, 1.0)}};
+  std::map<std::string, vem::dem::ParticleState> states = {
+      {"early q 0.1", vem::bench::prepare_state(small, 0.1)},
+      {"dense q 1.0", vem::bench::prepare_state(small, 1.0)}};
+  // Tiled: the box of k^3 times the particles at the same Phi_S is k times as wide.
+  const std::int64_t copies = static_cast<std::int64_t>(a.tile) * a.tile * a.tile;
+  const auto scene = a.tile > 1 ? vem::bench::bench_scene({a.structural * copies, a.voids * copies, 0.4, 1, a.skin}) : small;
+  if (a.tile > 1) {
+    const auto small_box = vem::bench::bench_config(small, vem::dem::DampingKind::viscous).box;
+    const auto big_box = vem::bench::bench_config(scene, vem::dem::DampingKind::viscous).box;
+    for (auto& [name, st] : states) st = vem::bench::tile_state(st, small_box.edges(), a.tile, big_box);
+    std::cerr << "tiled " << a.tile << "^3: " << states.begin()->second.size() << " particles\n";
+  }
   const std::vector<std::pair<std::string, vem::dem::DampingKind>> dampings = {
       {"local", vem::dem::DampingKind::local}, {"viscous", vem::dem::DampingKind::viscous}};
   std::vector<Sample> samples;
@@ -125,7 +135,11 @@ int run(const BenchArgs& a, const std::string& command_line) {
   md << "# Engine benchmark\n\n"
      << "- command: `" << command_line << "`\n- commit: " << build_commit() << " (engine " << build_engine_id()
      << ", " << build_compiler() << ", " << build_flags() << ")\n- machine: " << vem::protocol::machine_description()
-     << "\n- date: " << date << "\n- scene: N_S " << a.structural << ", N_V " << a.voids
+     << "\n- date: " << date << "\n- scene: N_S " << a.structural * copies << ", N_V " << a.voids * copies
+     << (a.tile > 1 ? " (the states of N_S " + std::to_string(a.structural) + ", N_V " + std::to_string(a.voids) +
+                          " tiled " + std::to_string(a.tile) + " x " + std::to_string(a.tile) + " x " +
+                          std::to_string(a.tile) + ")"
+                    : std::string())
      << ", Phi_S 0.4, the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
      << scene.skin << " r_S; " << a.steps << " timed steps after 200 warm-up steps, " << a.reps
      << " repetitions interleaved\n\n"
@@ -167,6 +181,9 @@ Command register_bench(CLI::App& app, const std::string& command_line) {
   sub->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
   sub->add_option("--threads", args->threads, "Thread counts to time")->delimiter(',');
   sub->add_option("--skin", args->skin, "Verlet skin in r_S (default: the scene default)");
+  sub->add_option("--tile", args->tile, "Time k x k x k copies of the prepared states (N times k^3)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   sub->add_option("--ranks", args->ranks, "LIGGGHTS MPI ranks to time (0: engine only)")->delimiter(',');
   return {sub, [args, command_line] { return run(*args, command_line); }};
 }
