@@ -85,6 +85,8 @@ void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_befo
     for (std::size_t b = 0; b < blocks; ++b) body(b);
     return;
   }
+  // Runs that do not cover every block (stale, or never set) would skip blocks: split as one.
+  const Segments& split = runs.count > 0 && runs.bounds[runs.count] >= blocks ? runs : Segments::whole(blocks);
 #pragma omp parallel
   {
     int t = 0, threads = 1;
@@ -92,8 +94,8 @@ void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_befo
     t = omp_get_thread_num();
     threads = omp_get_num_threads();
 #endif
-    for (std::size_t r = 0; r < runs.count; ++r) {
-      const std::size_t r_begin = runs.bounds[r], r_end = std::min(runs.bounds[r + 1], blocks);
+    for (std::size_t r = 0; r < split.count; ++r) {
+      const std::size_t r_begin = split.bounds[r], r_end = std::min(split.bounds[r + 1], blocks);
       const double before = static_cast<double>(cost_before(r_begin));
       const double total = static_cast<double>(cost_before(r_end)) - before;
       // First block of the run whose cost-before reaches share of the run's cost (binary search).

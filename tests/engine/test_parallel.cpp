@@ -93,6 +93,19 @@ TEST(BlockedReduce, SumDoesNotDependOnTheRuns) {
 #endif
     EXPECT_EQ(std::memcmp(&whole, &split, sizeof(double)), 0) << threads << " threads";
   }
+  // Runs that do not cover the range (never set, or from fewer particles) split it as one run:
+  // no block is skipped.
+  for (const Segments& stale : {Segments{}, Segments::whole(5000)}) {
+#ifdef _OPENMP
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(2);
+#endif
+    const double s = blocked_reduce(x.size(), 0.0, scratch, stale, sum);
+#ifdef _OPENMP
+    omp_set_num_threads(saved);
+#endif
+    EXPECT_EQ(std::memcmp(&whole, &s, sizeof(double)), 0);
+  }
   // The blocks are fixed: the serial sum of the per-block sums in block order.
   double expect = 0.0;
   for (std::size_t b = 0; b < x.size(); b += kReductionBlock) expect += sum(b, std::min(x.size(), b + kReductionBlock));
