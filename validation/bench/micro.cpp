@@ -108,6 +108,21 @@ void BM_CoordinationNumber(benchmark::State& state) {
 
 }  // namespace
 
+// Arithmetic only, no memory: eight independent square-root chains keep the divider busy, as
+// the force kernel does. Run on 1 and 2 threads at once: if the machine's two hardware threads
+// are two cores, the rate summed over threads doubles; if they share a core's divider it does
+// not, and no kernel of this kind can scale past what this one does.
+void BM_DividerOnEveryThread(benchmark::State& state) {
+  double x[8] = {1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0};
+  for (auto _ : state) {
+    for (int k = 0; k < 1000; ++k)
+      for (double& v : x) v = std::sqrt(v + 1.0);
+    benchmark::DoNotOptimize(x);
+  }
+  state.SetItemsProcessed(state.iterations() * 8000);
+}
+
+BENCHMARK(BM_DividerOnEveryThread)->Threads(1)->Threads(2)->UseRealTime();
 BENCHMARK(BM_Step)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ForceKernel)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NeighborBuild)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}})->Unit(benchmark::kMillisecond);
