@@ -15,7 +15,10 @@ out=${1:-results/bench}
 mkdir -p "$out"
 if [ $plot_only = 0 ]; then
   [ -x build/vem_microbench ] || { echo "build/vem_microbench missing: install libbenchmark-dev and rebuild" >&2; exit 2; }
+  # The kernels only: BM_DividerOnEveryThread (two threads, no per-particle counters) is run on
+  # its own (docs/performance.md), and Google Benchmark's CSV needs every row's counters alike.
   OMP_NUM_THREADS=1 ./build/vem_microbench --benchmark_min_time=0.2 \
+    --benchmark_filter='BM_(Step|ForceKernel|NeighborBuild|Integrator|CoordinationNumber)/' \
     --benchmark_out="$out/micro.json" --benchmark_out_format=json --benchmark_format=csv > "$out/micro.csv"
 fi
 # name,iterations,real_time,cpu_time,time_unit,bytes_per_second,items_per_second,...
