@@ -63,14 +63,11 @@ vem::dem::ParticleState prepare_state(const vem::protocol::Scene& s, double q) {
 vem::dem::ParticleState tile_state(const vem::dem::ParticleState& st, vem::dem::Vec3 small, int k,
                                    const vem::dem::PeriodicBox& big) {
   vem::dem::ParticleState out;
-  std::vector<vem::dem::Vec3> centres;
-  std::vector<double> radii;
-  std::vector<vem::dem::Vec3> velocity;
-  std::vector<std::size_t> species_end;
   std::uint8_t species_count = 0;
   for (auto s : st.species) species_count = std::max<std::uint8_t>(species_count, static_cast<std::uint8_t>(s + 1));
   for (std::uint8_t sp = 0; sp < species_count; ++sp) {
-    const std::size_t first = centres.size();
+    std::vector<vem::dem::Vec3> centres, velocity;
+    std::vector<double> radii;
     for (int cz = 0; cz < k; ++cz)
       for (int cy = 0; cy < k; ++cy)
         for (int cx = 0; cx < k; ++cx)
@@ -80,25 +77,17 @@ vem::dem::ParticleState tile_state(const vem::dem::ParticleState& st, vem::dem::
             centres.push_back(big.wrap_any(st.position[i] + shift));
             radii.push_back(st.radius[i]);
             velocity.push_back(st.velocity.empty() ? vem::dem::Vec3{} : st.velocity[i]);
-            out.species.push_back(sp);
           }
-    // Morton order of this species in the large box; velocities follow their particles.
-    std::vector<vem::dem::Vec3> c(centres.begin() + static_cast<std::ptrdiff_t>(first), centres.end());
-    const auto order = vem::dem::morton_order(c, big);
-    std::vector<vem::dem::Vec3> cs, vs;
-    std::vector<double> rs;
-    for (std::uint32_t o : order) {
-      cs.push_back(centres[first + o]);
-      vs.push_back(velocity[first + o]);
-      rs.push_back(radii[first + o]);
-    }
-    std::copy(cs.begin(), cs.end(), centres.begin() + static_cast<std::ptrdiff_t>(first));
-    std::copy(vs.begin(), vs.end(), velocity.begin() + static_cast<std::ptrdiff_t>(first));
-    std::copy(rs.begin(), rs.end(), radii.begin() + static_cast<std::ptrdiff_t>(first));
+    // Morton order of this species in the large box; velocities and radii follow their particles.
+    const auto order = vem::dem::morton_order(centres, big);
+    vem::dem::apply_order(centres, order);
+    vem::dem::apply_order(velocity, order);
+    vem::dem::apply_order(radii, order);
+    out.position.insert(out.position.end(), centres.begin(), centres.end());
+    out.velocity.insert(out.velocity.end(), velocity.begin(), velocity.end());
+    out.radius.insert(out.radius.end(), radii.begin(), radii.end());
+    out.species.insert(out.species.end(), centres.size(), sp);
   }
-  out.position = std::move(centres);
-  out.radius = std::move(radii);
-  out.velocity = std::move(velocity);
   return out;
 }
 
