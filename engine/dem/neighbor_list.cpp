@@ -214,10 +214,14 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   offsets_.resize(n + 1);
 #pragma omp parallel num_threads(threads)
   {
+    // The team may be smaller than asked (a build inside another parallel region runs on a team
+    // of one): the rows are split among the threads that came.
 #ifdef _OPENMP
     const int t = omp_get_thread_num();
+    const int team = omp_get_num_threads();
 #else
     const int t = 0;
+    const int team = 1;
 #endif
     // Rows are scanned cell by cell (consecutive rows share their candidates in cache) and
     // written to this thread's buffer; the list is then assembled in particle order. Each thread
@@ -228,8 +232,8 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
     auto& rows = thread_rows_[static_cast<std::size_t>(t)];
     std::size_t pos = 0;
     for (const Grid& g : grids_) {
-      const std::size_t begin = g.first + g.count * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-      const std::size_t end = g.first + g.count * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+      const std::size_t begin = g.first + g.count * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
+      const std::size_t end = g.first + g.count * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team);
       for (std::size_t v = begin; v < end; ++v) {
         const std::size_t i = visit_[v];
         row_start_[i] = static_cast<std::uint32_t>(pos);

@@ -4,6 +4,8 @@
 // r(n) before the step and recomputes the forces there independently.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -220,6 +222,36 @@ TEST_P(ListKinds, ListsEveryPairWithinCutoffAtBuild) {
   list.build(across, box);
   across.position[0] = {0.05, 5, 5};  // moved 0.06 through the face
   EXPECT_FALSE(list.needs_rebuild(across, box));
+}
+
+TEST_P(ListKinds, BuildInsideAnotherParallelRegionScansEveryRow) {
+  // A build asks for every thread. Inside another parallel region it gets a team of one, and it
+  // must split the rows among the threads that came: split among the two it asked for, the
+  // thread that came would scan half the rows and leave the rest empty.
+  const PeriodicBox box = PeriodicBox::cube(24.0);
+  Random rng(5);
+  const ParticleState st = test::random_scene(rng, box, {{0, 0.5, 3000}, {1, 0.25, 2000}}, 0.0, 0.0);
+  ASSERT_GE(st.size(), static_cast<std::size_t>(kParallelMin));  // large enough to thread
+  const int saved_threads = omp_get_max_threads();
+  const int saved_levels = omp_get_max_active_levels();
+  omp_set_num_threads(2);
+  omp_set_max_active_levels(1);  // no nested teams: the inner region runs on one thread
+  NeighborList outside(0.1, GetParam());
+  outside.build(st, box);
+  NeighborList inner_a(0.1, GetParam()), inner_b(0.1, GetParam());
+  NeighborList* inner[2] = {&inner_a, &inner_b};
+#pragma omp parallel num_threads(2)
+  inner[omp_get_thread_num() % 2]->build(st, box);
+  omp_set_max_active_levels(saved_levels);
+  omp_set_num_threads(saved_threads);
+  EXPECT_GT(outside.entries(), st.size() / 2);  // a scene with pairs to list
+  for (const NeighborList* list : inner) {
+    if (list->offsets().empty()) continue;  // the outer region came with one thread
+    EXPECT_EQ(list->offsets(), outside.offsets());
+    EXPECT_EQ(list->indices(), outside.indices());
+    expect_well_formed(*list);
+  }
+  EXPECT_FALSE(inner_a.offsets().empty());
 }
 
 INSTANTIATE_TEST_SUITE_P(FullAndHalf, ListKinds, ::testing::Values(ListKind::full, ListKind::half),
