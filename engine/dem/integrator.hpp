@@ -5,11 +5,12 @@
 // and the same for rotation (torque, 1/I) when present, with local damping applied to torque as
 // PFC does and viscous damping to translation only (as LIGGGHTS' fix viscous).
 // Returns the kinetic energy at step n from the mean of the two half-step velocities (J),
-// summed in fixed blocks so the value does not depend on the thread count, and the neighbour
-// list's rebuild measure at x(n+1): the largest displacement plus growth since its last build
-// (m), the same number NeighborList::needs_rebuild computes, here without a pass of its own.
+// summed in fixed blocks so the value does not depend on the thread count, and the largest
+// |v(n+1/2)|^2: the stepper bounds how far any particle moved since the list's build by summing
+// max |v| dt, and measures the displacements themselves only when that bound reaches the rule
+// (stepper.cpp). Measuring them here, every step, held a third of the update's time (the reference
+// positions and radii are two more arrays to stream, and a square root per particle).
 #include <algorithm>
-#include <limits>
 #include <type_traits>
 #include <vector>
 
@@ -27,10 +28,10 @@ double rotational_acceleration(const Damping& damping, double t, double w, doubl
 
 struct StepSums {
   double kinetic_energy = 0.0;  // J
-  double moved = 0.0;           // m, max over particles of |x - x_0| + (r - r_0)
+  double speed_squared = 0.0;   // m^2/s^2, max over particles of |v(n+1/2)|^2
   StepSums& operator+=(const StepSums& o) {
     kinetic_energy += o.kinetic_energy;
-    moved = moved < o.moved ? o.moved : moved;
+    speed_squared = speed_squared < o.speed_squared ? o.speed_squared : speed_squared;
     return *this;
   }
 };
@@ -40,14 +41,9 @@ StepSums integrate(StepContext& ctx, const Damping& damping, std::vector<StepSum
   ParticleState& s = ctx.state;
   const double dt = ctx.dt;
   const bool rotation = s.has_rotation();
-  const Vec3* reference = ctx.neighbors.reference_positions().data();
-  const double* reference_radius = ctx.neighbors.reference_radii().data();
-  // A list never built (or built for other particles) has nothing to measure from: rebuild.
-  const bool tracked = ctx.neighbors.reference_positions().size() == s.size() &&
-                       ctx.neighbors.reference_radii().size() == s.size();
   return blocked_reduce(s.size(), StepSums{}, scratch, ctx.neighbors.runs(), [&](std::size_t begin, std::size_t end) {
     double twice_ke = 0.0;
-    double moved = 0.0;
+    double speed_squared = 0.0;
     for (std::size_t i = begin; i < end; ++i) {
       const double im = s.inv_mass[i];
       const Vec3 v = s.velocity[i];
@@ -60,10 +56,7 @@ StepSums integrate(StepContext& ctx, const Damping& damping, std::vector<StepSum
       s.velocity[i] = vn;
       const Vec3 x = ctx.box.wrap(s.position[i] + vn * dt);
       s.position[i] = x;
-      if (tracked)
-        moved = std::max(moved, norm(ctx.box.min_image(x - reference[i])) + (s.radius[i] - reference_radius[i]));
-      else
-        moved = std::numeric_limits<double>::infinity();
+      speed_squared = std::max(speed_squared, dot(vn, vn));
       if (rotation) {
         const double ii = s.inv_inertia[i];
         const Vec3 w = s.angular_velocity[i];
@@ -76,7 +69,7 @@ StepSums integrate(StepContext& ctx, const Damping& damping, std::vector<StepSum
         s.angular_velocity[i] = wn;
       }
     }
-    return StepSums{0.5 * twice_ke, moved};
+    return StepSums{0.5 * twice_ke, speed_squared};
   });
 }
 

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -297,18 +298,27 @@ std::size_t NeighborList::memory_bytes() const {
 }
 
 bool NeighborList::needs_rebuild(const ParticleState& state, const PeriodicBox& box) const {
+  return displacement(state, box).worst >= skin_ / 2;
+}
+
+NeighborList::Displacement NeighborList::displacement(const ParticleState& state, const PeriodicBox& box) const {
+  ++checks_;
   const std::size_t n = state.size();
-  if (reference_position_.size() != n || offsets_.size() != n + 1) return true;
-  const double limit = skin_ / 2;
-  double worst = 0.0;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (reference_position_.size() != n || reference_radius_.size() != n || offsets_.size() != n + 1)
+    return {kInf, kInf, kInf};
+  double worst = 0.0, moved = 0.0, grown = -kInf;
   const long long count = static_cast<long long>(n);
-#pragma omp parallel for schedule(static) reduction(max : worst) if (count >= kParallelMin)
+#pragma omp parallel for schedule(static) reduction(max : worst, moved, grown) if (count >= kParallelMin)
   for (long long k = 0; k < count; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    const double moved = norm(box.min_image(state.position[i] - reference_position_[i]));
-    worst = std::max(worst, moved + (state.radius[i] - reference_radius_[i]));
+    const double d = norm(box.min_image(state.position[i] - reference_position_[i]));
+    const double g = state.radius[i] - reference_radius_[i];
+    worst = std::max(worst, d + g);
+    moved = std::max(moved, d);
+    grown = std::max(grown, g);
   }
-  return worst >= limit;
+  return {worst, moved, grown};
 }
 
 }  // namespace vem::dem

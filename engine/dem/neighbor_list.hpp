@@ -47,6 +47,14 @@ class NeighborList {
 
   // True when some particle moved plus grew by skin/2 or more since the last build (or never built).
   bool needs_rebuild(const ParticleState& state, const PeriodicBox& box) const;
+  // The rebuild rule's measure since the last build (m): `worst` is max_i (|x_i - x0_i| +
+  // (r_i - r0_i)), which needs_rebuild compares with skin / 2; `moved` is max_i |x_i - x0_i| and
+  // `grown` max_i (r_i - r0_i). All infinite when the list was not built for these particles.
+  struct Displacement {
+    double worst, moved, grown;
+  };
+  Displacement displacement(const ParticleState& state, const PeriodicBox& box) const;
+  std::size_t displacement_checks() const { return checks_; }  // calls of displacement()
 
   std::size_t particle_count() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::span<const std::uint32_t> neighbors(std::size_t i) const {
@@ -113,6 +121,7 @@ class NeighborList {
   std::vector<double> reference_radius_;
   Segments runs_;
   std::size_t builds_ = 0;
+  mutable std::size_t checks_ = 0;
 };
 
 }  // namespace vem::dem

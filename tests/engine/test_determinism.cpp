@@ -113,10 +113,13 @@ TEST(Determinism, SpeciesInBlocksOneVersusTwoThreads) {
   expect_thread_independent(make_config(sp, PeriodicBox::cube(22.0), 0.1, DampingKind::none, 0, 0.4), true);
 }
 
-// The stepper decides rebuilds from the displacement measured in the integrator's pass; a call
-// of one step at a time asks NeighborList::needs_rebuild instead. Both must rebuild at the same
-// steps: same builds, same bits.
-TEST(Determinism, RebuildRuleInTheUpdateIsTheListsOwn) {
+// The stepper bounds the displacements since the build by the summed max |v| dt and measures them
+// only when that bound reaches the rule (stepper.cpp); a call of one step at a time measures at
+// every step. Both must rebuild at the same steps: same builds, same bits.
+TEST(Determinism, BoundedRebuildRuleRebuildsWhereTheMeasuredRuleDoes) {
+  // advance(1) measures the displacements at every step (the first step of an advance always
+  // does); one advance(300) measures them only when its bound on them reaches skin / 2. The
+  // rebuilds, and so the bits, must be the same.
   const std::vector<Species> sp = {{"a", 1000.0, 1e5, 0.0, 0.0}, {"b", 1500.0, 6e4, 0.0, 0.0}};
   const EngineConfig cfg = make_config(sp, PeriodicBox::cube(22.0), 0.1, DampingKind::none, 0, 0.4);
   const ParticleState st = species_blocked(dense_scene());
@@ -125,6 +128,30 @@ TEST(Determinism, RebuildRuleInTheUpdateIsTheListsOwn) {
   for (int k = 0; k < 300; ++k) stepped.advance(1);
   EXPECT_GT(whole.neighbors().builds(), 3u);
   EXPECT_EQ(whole.neighbors().builds(), stepped.neighbors().builds());
+  EXPECT_GE(stepped.neighbors().displacement_checks(), 300u);
+  EXPECT_LT(whole.neighbors().displacement_checks(), 150u);  // the bound skipped most of them
+  EXPECT_TRUE(same_bits(whole.state().position, stepped.state().position));
+  EXPECT_TRUE(same_bits(whole.state().velocity, stepped.state().velocity));
+}
+
+TEST(Determinism, BoundedRebuildRuleMeasuresWithoutRebuildingWhereParticlesOnlyVibrate) {
+  // A compressed FCC crystal with small random velocities and no damping: every particle vibrates
+  // about its site with an amplitude far below skin / 2, so the list is never rebuilt, while the
+  // path the bound sums grows without end. The bound must then reach skin / 2, measure, find no
+  // rebuild due, and start again from the measured displacements.
+  const std::vector<Species> sp = {{"a", 1000.0, 1e5, 0.0, 0.0}, {"b", 1500.0, 6e4, 0.0, 0.0}};
+  const EngineConfig cfg = make_config(sp, PeriodicBox::cube(12.0), 0.1, DampingKind::none, 0, 0.4);
+  ParticleState st = test::fcc_lattice(6, 2.0, 0.75);
+  Random rng(31);
+  for (std::size_t i = 0; i < st.size(); ++i)
+    st.velocity.push_back({rng.uniform(-2e-3, 2e-3), rng.uniform(-2e-3, 2e-3), rng.uniform(-2e-3, 2e-3)});
+  System whole(cfg, st), stepped(cfg, st);
+  whole.advance(3000);
+  for (int k = 0; k < 3000; ++k) stepped.advance(1);
+  EXPECT_EQ(whole.neighbors().builds(), 1u);
+  EXPECT_EQ(stepped.neighbors().builds(), 1u);
+  EXPECT_GE(whole.neighbors().displacement_checks(), 3u);  // the start, and at least two trips
+  EXPECT_LT(whole.neighbors().displacement_checks(), 100u);
   EXPECT_TRUE(same_bits(whole.state().position, stepped.state().position));
   EXPECT_TRUE(same_bits(whole.state().velocity, stepped.state().velocity));
 }

@@ -44,6 +44,7 @@ struct Sample {
   std::string code = "engine";
   std::vector<double> rate;  // particle-steps per second
   double rebuilds_per_1000 = 0;
+  double measurements_per_1000 = 0;  // displacement measurements of the rebuild rule (engine only)
   double bytes_per_particle = 0;
   double contacts_per_particle = 0;
 };
@@ -113,12 +114,14 @@ int run(const BenchArgs& a, const std::string& command_line) {
                                                                                   : vem::dem::DampingKind::viscous),
                            states.at(smp.state));
       sys.advance(200);  // warm-up: list built, caches warm
-      const std::size_t builds0 = sys.neighbors().builds();
+      const std::size_t builds0 = sys.neighbors().builds(), checks0 = sys.neighbors().displacement_checks();
       const auto t0 = std::chrono::steady_clock::now();
       sys.advance(a.steps);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       smp.rate.push_back(static_cast<double>(sys.state().size()) * static_cast<double>(a.steps) / wall);
       smp.rebuilds_per_1000 = 1000.0 * static_cast<double>(sys.neighbors().builds() - builds0) / static_cast<double>(a.steps);
+      smp.measurements_per_1000 =
+          1000.0 * static_cast<double>(sys.neighbors().displacement_checks() - checks0) / static_cast<double>(a.steps);
       smp.bytes_per_particle = static_cast<double>(sys.memory_bytes()) / static_cast<double>(sys.state().size());
       // Pairs, not entries: a full list holds each pair twice, a half list once.
       const double per_pair = sys.neighbors().kind() == vem::dem::ListKind::full ? 2.0 : 1.0;
@@ -143,22 +146,22 @@ int run(const BenchArgs& a, const std::string& command_line) {
      << ", Phi_S 0.4, the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
      << scene.skin << " r_S; " << a.steps << " timed steps after 200 warm-up steps, " << a.reps
      << " repetitions interleaved\n\n"
-     << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | listed pairs / particle | rebuilds / 1000 steps | bytes / particle |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
+     << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | listed pairs / particle | rebuilds / 1000 steps | displacement measurements / 1000 steps | bytes / particle |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::ofstream csv_dummy;
   std::ostringstream csv;
-  csv << "code,state,damping,threads,median,min,max,listed_pairs_per_particle,rebuilds_per_1000,bytes_per_particle\n";
+  csv << "code,state,damping,threads,median,min,max,listed_pairs_per_particle,rebuilds_per_1000,measurements_per_1000,bytes_per_particle\n";
   char line[256];
   for (const auto& s : samples) {
     const double med = median(s.rate) / 1e6, lo = *std::min_element(s.rate.begin(), s.rate.end()) / 1e6,
                  hi = *std::max_element(s.rate.begin(), s.rate.end()) / 1e6;
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %.2f | %.2f | %.2f | %.1f | %.1f | %.0f |\n", s.code.c_str(),
-                  s.state.c_str(), s.damping.c_str(), s.threads, med, lo, hi, s.contacts_per_particle,
-                  s.rebuilds_per_1000, s.bytes_per_particle);
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f | %.0f |\n",
+                  s.code.c_str(), s.state.c_str(), s.damping.c_str(), s.threads, med, lo, hi, s.contacts_per_particle,
+                  s.rebuilds_per_1000, s.measurements_per_1000, s.bytes_per_particle);
     md << line;
-    std::snprintf(line, sizeof line, "%s,%s,%s,%d,%.4g,%.4g,%.4g,%.3g,%.3g,%.4g\n", s.code.c_str(), s.state.c_str(), s.damping.c_str(),
-                  s.threads, med * 1e6, lo * 1e6, hi * 1e6, s.contacts_per_particle, s.rebuilds_per_1000,
-                  s.bytes_per_particle);
+    std::snprintf(line, sizeof line, "%s,%s,%s,%d,%.4g,%.4g,%.4g,%.3g,%.3g,%.4g,%.4g\n", s.code.c_str(), s.state.c_str(),
+                  s.damping.c_str(), s.threads, med * 1e6, lo * 1e6, hi * 1e6, s.contacts_per_particle,
+                  s.rebuilds_per_1000, s.measurements_per_1000, s.bytes_per_particle);
     csv << line;
   }
   std::cout << md.str();
