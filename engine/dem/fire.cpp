@@ -5,7 +5,9 @@
 
 #include "errors.hpp"
 #include "force_kernel.hpp"
+#include "integrator.hpp"
 #include "parallel.hpp"
+#include "rebuild_schedule.hpp"
 
 namespace vem::dem {
 
@@ -45,9 +47,11 @@ class FireStepper final : public Stepper {
     double ke = 0.0;
     done = 0;
     elapsed_ = 0.0;
+    bool due = schedule_.start(ctx) || stale_;  // rebuild_schedule.hpp: the list's rule, bounded
     for (std::uint64_t n = 0; n < steps; ++n, ++done) {
-      if (stale_ || ctx.neighbors.needs_rebuild(s, ctx.box)) {
+      if (due) {
         ctx.neighbors.build(s, ctx.box);
+        schedule_.rebuilt();
         stale_ = false;
       }
       compute_forces(ctx, NoShear{}, pair_scale_);
@@ -75,8 +79,8 @@ class FireStepper final : public Stepper {
       const double dt = dt_scale_ * ctx.dt;
       const double keep = stop ? 0.0 : 1.0 - alpha_;
       const double steer = stop || pw.ff == 0.0 ? 0.0 : alpha_ * std::sqrt(pw.vv / pw.ff);
-      ke = blocked_reduce(s.size(), 0.0, scratch_, [&](std::size_t b, std::size_t e) {
-        double twice_ke = 0.0;
+      const StepSums sums = blocked_reduce(s.size(), StepSums{}, scratch_, [&](std::size_t b, std::size_t e) {
+        double twice_ke = 0.0, speed_squared = 0.0;
         for (std::size_t i = b; i < e; ++i) {
           const Vec3 f = s.force[i];
           const Vec3 v = s.velocity[i] * keep + f * steer;
@@ -85,9 +89,12 @@ class FireStepper final : public Stepper {
           twice_ke += dot(mid, mid) / s.inv_mass[i];
           s.velocity[i] = vn;
           s.position[i] = ctx.box.wrap(s.position[i] + vn * dt);
+          speed_squared = std::max(speed_squared, dot(vn, vn));
         }
-        return 0.5 * twice_ke;
+        return StepSums{0.5 * twice_ke, speed_squared};
       });
+      ke = sums.kinetic_energy;
+      due = schedule_.after_step(ctx, sums.speed_squared, dt);
       elapsed_ += dt;
       if (!(ke <= max_kinetic_energy)) {  // also catches NaN
         ++done;
@@ -106,7 +113,8 @@ class FireStepper final : public Stepper {
   double alpha_ = 0.1;
   int positive_ = 0;
   std::vector<Powers> powers_;
-  std::vector<double> scratch_;
+  RebuildSchedule schedule_;
+  std::vector<StepSums> scratch_;
   std::vector<double> pair_scale_;  // half list: one force scale per entry
 };
 

@@ -1,6 +1,5 @@
 #include "stepper.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -8,6 +7,7 @@
 #include "fire.hpp"
 #include "force_kernel.hpp"
 #include "integrator.hpp"
+#include "rebuild_schedule.hpp"
 
 namespace vem::dem {
 
@@ -71,42 +71,17 @@ class StepperImpl final : public Stepper {
                  std::uint64_t& done) override {
     double ke = 0.0;
     done = 0;
-    // The rebuild rule is NeighborList::needs_rebuild's: some particle moved plus grew by skin/2
-    // since the build. Measuring that streams the reference positions and radii, so between
-    // measurements the rule is bounded instead: no particle moved farther than `travel`, the sum
-    // of max |v| dt over the steps since the last measurement (plus rounding slack), added to the
-    // displacement measured then, and none grew more than `grown` (radii change only between
-    // advances). While travel + grown stays below skin/2, so does the rule's measure; once it does
-    // not, the displacements are measured, and the rule decides. The rebuilds happen at the very
-    // steps a measurement every step would give them, so the bits are the same.
-    const double limit = ctx.neighbors.skin() / 2;
-    // Relative slack for the rounding of |v| dt and of the measured norm; absolute slack for the
-    // rounding of x + v dt (half an ulp of a coordinate per step, here 16 ulps of the box edge).
-    constexpr double kRelative = 1e-9;
-    const double absolute = std::ldexp(ctx.box.edges().x > ctx.box.edges().y
-                                           ? std::max(ctx.box.edges().x, ctx.box.edges().z)
-                                           : std::max(ctx.box.edges().y, ctx.box.edges().z), -48);
-    // The state may have been edited since the last call: the first step measures.
-    NeighborList::Displacement at = ctx.neighbors.displacement(ctx.state, ctx.box);
-    bool due = stale_ || at.worst >= limit;
-    double travel = at.moved * (1 + kRelative), grown = at.grown;
+    bool due = schedule_.start(ctx) || stale_;  // rebuild_schedule.hpp: the list's rule, bounded
     for (std::uint64_t n = 0; n < steps; ++n, ++done) {
       if (due) {
         rebuild(ctx);
-        travel = grown = 0.0;  // x = x0 and r = r0 at the build
+        schedule_.rebuilt();
       }
       if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
       else compute_forces(ctx, Shear{}, pair_scale_);
       const StepSums sums = integrate(ctx, damping_, scratch_);
       ke = sums.kinetic_energy;
-      travel += std::sqrt(sums.speed_squared) * ctx.dt * (1 + kRelative) + absolute;
-      due = false;
-      if (!(travel + grown < limit * (1 - kRelative))) {  // also when NaN
-        at = ctx.neighbors.displacement(ctx.state, ctx.box);
-        due = at.worst >= limit;
-        travel = at.moved * (1 + kRelative);
-        grown = at.grown;
-      }
+      due = schedule_.after_step(ctx, sums.speed_squared, ctx.dt);
       if (!(ke <= max_kinetic_energy)) {  // also catches NaN
         ++done;
         elapsed_ = static_cast<double>(done) * ctx.dt;
@@ -149,6 +124,7 @@ class StepperImpl final : public Stepper {
   }
 
   Damping damping_;
+  RebuildSchedule schedule_;
   SpringStore store_;
   std::vector<SpringRecord> pending_;
   bool have_pending_ = false;

@@ -1,0 +1,57 @@
+#pragma once
+// When to rebuild the neighbour list: NeighborList::needs_rebuild's rule (some particle moved
+// plus grew by skin/2 since the build), without measuring the displacements at every step.
+//
+// Measuring streams the reference positions and radii and takes a square root per particle (it
+// held a third of the update's time). Between measurements the rule is bounded instead: no
+// particle moved farther than `travel_`, the displacement measured last plus the sum of
+// max_i |v_i| dt over the steps since (with slack for rounding), and none grew more than
+// `grown_` (radii change only between advances). While travel + grown stays below skin/2 so does
+// the rule's measure; once it does not, the displacements are measured and the rule decides. The
+// rebuilds therefore fall on the very steps a measurement at every step gives them: same bits.
+#include <algorithm>
+#include <cmath>
+
+#include "neighbor_list.hpp"
+#include "step_context.hpp"
+
+namespace vem::dem {
+
+class RebuildSchedule {
+ public:
+  // At the start of an advance (the state may have been edited since): measures. True when due.
+  bool start(const StepContext& ctx) {
+    limit_ = ctx.neighbors.skin() / 2;
+    const Vec3& l = ctx.box.edges();
+    absolute_ = std::ldexp(std::max({l.x, l.y, l.z}), -48);
+    return measure(ctx);
+  }
+  // After a build: x = x0 and r = r0.
+  void rebuilt() { travel_ = grown_ = 0.0; }
+  // After a step that moved every particle by v dt with max_i |v_i|^2 = speed_squared (m^2/s^2),
+  // dt in s. True when the list is due for a rebuild before the next step.
+  bool after_step(const StepContext& ctx, double speed_squared, double dt) {
+    travel_ += std::sqrt(speed_squared) * dt * (1 + kRelative) + absolute_;
+    if (travel_ + grown_ < limit_ * (1 - kRelative)) return false;
+    return measure(ctx);  // also when NaN
+  }
+
+ private:
+  // Relative slack for the rounding of |v| dt and of the measured norms; `absolute_` for the
+  // rounding of x + v dt (half an ulp of a coordinate per step; here 16 ulps of the longest edge).
+  static constexpr double kRelative = 1e-9;
+
+  bool measure(const StepContext& ctx) {
+    const NeighborList::Displacement at = ctx.neighbors.displacement(ctx.state, ctx.box);
+    travel_ = at.moved * (1 + kRelative);
+    grown_ = at.grown;
+    return at.worst >= limit_;
+  }
+
+  double limit_ = 0.0;     // m, skin / 2
+  double absolute_ = 0.0;  // m per step
+  double travel_ = 0.0;    // m, bound on max_i |x_i - x0_i|
+  double grown_ = 0.0;     // m, max_i (r_i - r0_i)
+};
+
+}  // namespace vem::dem
