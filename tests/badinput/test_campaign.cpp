@@ -21,7 +21,7 @@
 
 namespace fs = std::filesystem;
 using vem::testing::run_child;
-using vem::testing::slurp;
+using vem::testing::read_file;
 
 namespace {
 
@@ -122,7 +122,7 @@ TEST(Campaign, AKilledCaseCarriedToAFreshCacheResumesToTheUninterruptedCurve) {
   EXPECT_FALSE(fs::exists(carried / ".lock"));
   // Committed files must not name the machine's folders: the case run's command shows the binary
   // relative to the working folder, or by its name.
-  const std::string run_json = slurp((carried / "run.json").string());
+  const std::string run_json = read_file((carried / "run.json").string());
   EXPECT_EQ(run_json.find("\"command\": \"/"), std::string::npos) << run_json;
   EXPECT_NE(run_json.find("vem run "), std::string::npos) << run_json;
   fs::remove_all(dir + "/part");  // the machine it ran on is gone
@@ -134,12 +134,12 @@ TEST(Campaign, AKilledCaseCarriedToAFreshCacheResumesToTheUninterruptedCurve) {
   r = run_child(study(s, dir + "/fresh"), dir + "/resume", 300);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const fs::path resumed = only_case(dir + "/fresh");
-  EXPECT_NE(slurp((resumed / "vem.log").string()).find("resumed at cycle"), std::string::npos);
+  EXPECT_NE(read_file((resumed / "vem.log").string()).find("resumed at cycle"), std::string::npos);
   EXPECT_EQ(physics_rows(resumed / "curve.csv"), reference);
   // The structure written before the kill was carried: the resumed run had passed its q.
-  EXPECT_EQ(slurp((resumed / "snapshots/q_0.0300.data").string()),
-            slurp((only_case(dir + "/full") / "snapshots/q_0.0300.data").string()));
-  EXPECT_FALSE(slurp((resumed / "snapshots/q_0.0300.data").string()).empty());
+  EXPECT_EQ(read_file((resumed / "snapshots/q_0.0300.data").string()),
+            read_file((only_case(dir + "/full") / "snapshots/q_0.0300.data").string()));
+  EXPECT_FALSE(read_file((resumed / "snapshots/q_0.0300.data").string()).empty());
 
   // The case, now finished, saved again replaces its checkpoint by its curve; restored into an
   // empty cache it is reused, not run.

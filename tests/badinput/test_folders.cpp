@@ -19,7 +19,7 @@
 
 namespace fs = std::filesystem;
 using vem::testing::run_child;
-using vem::testing::slurp;
+using vem::testing::read_file;
 
 namespace {
 
@@ -77,8 +77,8 @@ TEST(RunFolder, ReadOnlyFolderIsRefusedBeforeWork) {
                           " && " + VEM_BINARY + " run " + dir + "/scene.json -o " + m + "/run --quiet; echo $? > " + dir +
                           "/rc' 2> " + dir + "/err";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  EXPECT_EQ(slurp(dir + "/rc"), "2\n");
-  EXPECT_EQ(slurp(dir + "/err"), "error: " + m + "/run: cannot create the run folder: Read-only file system\n");
+  EXPECT_EQ(read_file(dir + "/rc"), "2\n");
+  EXPECT_EQ(read_file(dir + "/err"), "error: " + m + "/run: cannot create the run folder: Read-only file system\n");
 }
 
 TEST(RunFolder, TooLittleDiskSpaceIsRefusedBeforeWork) {
@@ -91,11 +91,11 @@ TEST(RunFolder, TooLittleDiskSpaceIsRefusedBeforeWork) {
                           "/scene.json -o " + m + "/run --quiet; echo $? > " + dir + "/rc; ls " + m + "/run > " + dir +
                           "/files' 2> " + dir + "/err";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  EXPECT_EQ(slurp(dir + "/rc"), "2\n");
-  const std::string err = slurp(dir + "/err");
+  EXPECT_EQ(read_file(dir + "/rc"), "2\n");
+  const std::string err = read_file(dir + "/err");
   EXPECT_EQ(err, "error: " + m + "/run: not enough free disk space: about 3.1312 MB needed (positions of 280 cycles), "
                  "1.04858 MB free; set /record/positions to false or free space\n");
-  EXPECT_EQ(slurp(dir + "/files"), "snapshots\n") << "nothing but the empty snapshots folder";
+  EXPECT_EQ(read_file(dir + "/files"), "snapshots\n") << "nothing but the empty snapshots folder";
 }
 
 TEST(RunFolder, DiskFullDuringTheRunStopsItAndTheRunResumesToTheSameCurve) {
@@ -107,14 +107,14 @@ TEST(RunFolder, DiskFullDuringTheRunStopsItAndTheRunResumesToTheSameCurve) {
   const std::string cmd = "unshare -m sh " BADINPUT_DIR "/disk_full.sh " VEM_BINARY " " + dir + "/scene.json " + dir +
                           "/mnt " + dir + "/out";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  if (fs::exists(dir + "/out/mount_failed")) GTEST_SKIP() << slurp(dir + "/out/mount_failed");
-  const std::string err1 = slurp(dir + "/out/err1");
-  EXPECT_EQ(slurp(dir + "/out/rc1"), "3\n") << err1;
+  if (fs::exists(dir + "/out/mount_failed")) GTEST_SKIP() << read_file(dir + "/out/mount_failed");
+  const std::string err1 = read_file(dir + "/out/err1");
+  EXPECT_EQ(read_file(dir + "/out/rc1"), "3\n") << err1;
   // positions.bin (each cycle) or the checkpoint (every 5 cycles), whichever write meets the full disk first
   EXPECT_NE(err1.find("write failed"), std::string::npos) << err1;
   EXPECT_NE(err1.find("(disk full?)"), std::string::npos) << err1;
-  EXPECT_NE(slurp(dir + "/out/files_after_failure").find("checkpoint.bin"), std::string::npos);
-  EXPECT_EQ(slurp(dir + "/out/rc2"), "0\n") << slurp(dir + "/out/err2");
+  EXPECT_NE(read_file(dir + "/out/files_after_failure").find("checkpoint.bin"), std::string::npos);
+  EXPECT_EQ(read_file(dir + "/out/rc2"), "0\n") << read_file(dir + "/out/err2");
   const auto a = physics_rows(dir + "/whole/curve.csv"), b = physics_rows(dir + "/out/curve.csv");
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "row " << k;

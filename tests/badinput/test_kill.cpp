@@ -28,7 +28,7 @@
 namespace fs = std::filesystem;
 using vem::testing::run_child;
 using vem::testing::physics_rows;
-using vem::testing::slurp;
+using vem::testing::read_file;
 using Clock = std::chrono::steady_clock;
 
 namespace {
@@ -74,7 +74,7 @@ struct timespec mtime_of(const std::string& p) {
 }
 
 std::string files_equal(const std::string& a, const std::string& b) {
-  return slurp(a) == slurp(b) ? "same" : "differ";
+  return read_file(a) == read_file(b) ? "same" : "differ";
 }
 
 }  // namespace
@@ -141,7 +141,7 @@ TEST(Kill, RunKilledAtRandomMomentsResumesToTheSameCurve) {
       if (!ended && kill_and_reap(pid, false)) ++kills;
     }
     if (ended) {
-      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << slurp(log);
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << read_file(log);
       break;
     }
     // A killed folder is never mistaken for a finished one, and is not overwritten by accident.
@@ -243,7 +243,7 @@ TEST(Kill, StudyKilledMidWayReusesItsCachedCasesAndGivesTheSameResults) {
   int status = 0;
   bool ended = false;
   const auto deadline = Clock::now() + std::chrono::seconds(300);
-  while (!(ended = exited(pid, status)) && slurp(base + "/killed.log").find(": done in") == std::string::npos &&
+  while (!(ended = exited(pid, status)) && read_file(base + "/killed.log").find(": done in") == std::string::npos &&
          Clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   std::this_thread::sleep_for(std::chrono::milliseconds(std::uniform_int_distribution<int>(0, 300)(rng)));
@@ -272,7 +272,7 @@ std::vector<pid_t> children_of(pid_t parent) {
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    const std::string stat = slurp(e.path().string() + "/stat");
+    const std::string stat = read_file(e.path().string() + "/stat");
     const auto close = stat.rfind(')');
     if (close == std::string::npos) continue;
     std::istringstream rest(stat.substr(close + 2));
@@ -285,7 +285,7 @@ std::vector<pid_t> children_of(pid_t parent) {
 
 // Gone: no such process, or a zombie nobody has reaped yet (it computes nothing, holds no lock).
 bool gone(pid_t pid) {
-  const std::string stat = slurp("/proc/" + std::to_string(pid) + "/stat");
+  const std::string stat = read_file("/proc/" + std::to_string(pid) + "/stat");
   const auto close = stat.rfind(')');
   return close == std::string::npos || stat.compare(close + 2, 1, "Z") == 0;
 }

@@ -13,7 +13,7 @@
 
 namespace fs = std::filesystem;
 using vem::testing::run_child;
-using vem::testing::slurp;
+using vem::testing::read_file;
 
 namespace {
 
@@ -53,7 +53,7 @@ TEST(RunsEngine, CasesThatEngineHasNotFinishedAreReportedAndNotRun) {
   EXPECT_NE(r.out.find("failed run: fig1 base scene, seed 1: not finished by engine 0123456789abcdef in " + dir + "/cache: not run"),
             std::string::npos) << r.out;
   EXPECT_TRUE(fs::is_empty(dir + "/cache"));  // no run folder was started
-  const std::string report = slurp(dir + "/out/REPORT.md");
+  const std::string report = read_file(dir + "/out/REPORT.md");
   EXPECT_NE(report.find("- engine of the runs: 0123456789abcdef"), std::string::npos) << report;
 }
 
@@ -70,7 +70,7 @@ TEST(RunsEngine, AnUnfinishedCaseIsReportedWithHowFarThatEngineGot) {
   fs::create_directories(dir + "/cache/" + cases[1].scene_hash + "-" + engine);
   const auto r = run_child(reproduce(dir, "fig1", engine), dir + "/vem", 120);
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  const std::string report = slurp(dir + "/out/REPORT.md");
+  const std::string report = read_file(dir + "/out/REPORT.md");
   EXPECT_NE(report.find("seed 1: not finished by engine " + engine + " in " + dir +
                         "/cache: at cycle 2 (q 0.0150), resumable from its checkpoint"),
             std::string::npos) << report;

@@ -9,6 +9,7 @@
 
 #include <unistd.h>
 
+#include "../support/read_file.hpp"
 #include "crosscheck.hpp"
 #include "runner.hpp"
 #include "scene_json.hpp"
@@ -53,11 +54,6 @@ class ScratchCleanup : public ::testing::Environment {
   }
 };
 
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using vem::test_support::read_file;
 
 }  // namespace vem::liggghts::test

@@ -21,7 +21,7 @@
 using namespace vem::liggghts;
 using vem::liggghts::test::crosscheck_scene;
 using vem::liggghts::test::scratch;
-using vem::liggghts::test::slurp;
+using vem::liggghts::test::read_file;
 
 namespace {
 
@@ -150,7 +150,7 @@ TEST(Deck, WritesTheFilesTheLoopReads) {
   const Deck d = make_deck(s);
   const std::string dir = scratch("deck_files");
   write_deck(d, dir);
-  EXPECT_EQ(slurp(dir + "/in.vem"), deck_input(d));
+  EXPECT_EQ(read_file(dir + "/in.vem"), deck_input(d));
   for (const char* p : {"g", "e"})
     for (const char* v : {"dS", "rhoS", "dV", "rhoV", "dt", "n", "gS", "gV"}) {
       const auto lines = lines_of(dir + "/schedule/" + p + v + ".txt");

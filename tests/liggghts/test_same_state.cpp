@@ -19,7 +19,7 @@ using namespace vem::liggghts;
 using vem::dem::DampingKind;
 using vem::liggghts::test::crosscheck_scene;
 using vem::liggghts::test::scratch;
-using vem::liggghts::test::slurp;
+using vem::liggghts::test::read_file;
 
 namespace {
 
@@ -71,7 +71,7 @@ void expect_agreement(DampingKind kind) {
 
 // Replaces the first match of `pattern` in the deck folder's file.
 void edit(const std::string& path, const std::string& pattern, const std::string& replacement) {
-  std::string text = slurp(path);
+  std::string text = read_file(path);
   const std::string edited = std::regex_replace(text, std::regex(pattern), replacement,
                                                 std::regex_constants::format_first_only);
   ASSERT_NE(edited, text) << "tamper pattern not found in " << path << ": " << pattern;
@@ -121,7 +121,7 @@ TEST(SameState, WrongMappingsAreCaught) {
       // The structural density given to the voids as well (a per-type mapping error: voids 10x heavy).
       {"void density", DampingKind::none,
        [](const std::string& d) {
-         std::string text = slurp(d + "/state.data");
+         std::string text = read_file(d + "/state.data");
          const std::string edited = std::regex_replace(text, std::regex("\n(\\d+) 2 ([^ ]+) [^ ]+ "), "\n$1 2 $2 3690 ");
          ASSERT_NE(edited, text);
          std::ofstream(d + "/state.data") << edited;
@@ -132,7 +132,7 @@ TEST(SameState, WrongMappingsAreCaught) {
       // Local damping with d 0.5 instead of 0.7.
       {"local coefficient", DampingKind::local,
        [](const std::string& d) {
-         std::string text = slurp(d + "/in.same_state");
+         std::string text = read_file(d + "/in.same_state");
          std::ofstream(d + "/in.same_state") << std::regex_replace(text, std::regex("-0\\.69999999999999996\\*"), "-0.5*");
        }},
   };

@@ -7,18 +7,14 @@
 #include <sstream>
 #include <string>
 
+#include "../support/read_file.hpp"
 #include "published.hpp"
 #include "report.hpp"
 
 namespace vem::reproduce {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::read_file;
 
 TEST(Report, ProvenanceGivesTheCommandsWallTimeAndTheRunsSummedTime) {
   const auto published = load_published(std::string(VEM_SOURCE_DIR) + "/validation/published/paper_values.json");
@@ -35,7 +31,7 @@ TEST(Report, ProvenanceGivesTheCommandsWallTimeAndTheRunsSummedTime) {
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "REPORT.md").string();
   write_report(path, p, published, {});
-  const std::string text = slurp(path);
+  const std::string text = read_file(path);
   EXPECT_NE(text.find("total run time of the runs 17.1 min"), std::string::npos) << text;
   EXPECT_NE(text.find("wall time of the command: 9.2 min (2 case(s) at once, 1 thread(s) each"), std::string::npos)
       << text;
@@ -63,14 +59,14 @@ TEST(Report, FiguresLeftOutAreListedWithTheirEstimatedCost) {
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "REPORT.md").string();
   write_report(path, p, published, {});
-  const std::string text = slurp(path);
+  const std::string text = read_file(path);
   EXPECT_NE(text.find("## Not in this report"), std::string::npos) << text;
   EXPECT_NE(text.find("| fig2 | 16 | 1 | 180000 | 1.8e+12 | 40.00 h |"), std::string::npos) << text;
   EXPECT_NE(text.find("| fig3 | derived from fig2 |"), std::string::npos) << text;
   // Nothing left out: no section.
   p.missing.clear();
   write_report(path, p, published, {});
-  const std::string whole = slurp(path);
+  const std::string whole = read_file(path);
   EXPECT_NE(whole.find("# Reproduction of"), std::string::npos);
   EXPECT_EQ(whole.find("## Not in this report"), std::string::npos);
   std::filesystem::remove_all(dir);

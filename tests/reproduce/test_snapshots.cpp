@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 
+#include "../support/read_file.hpp"
 #include "figure.hpp"
 #include "published.hpp"
 #include "report.hpp"
@@ -19,12 +20,7 @@ namespace fs = std::filesystem;
 namespace vem::reproduce {
 namespace {
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test_support::read_file;
 
 struct Scratch {
   fs::path dir;
@@ -87,8 +83,8 @@ TEST(Snapshots, ACurveFigureCarriesItsFirstSeedsStructures) {
   fs::create_directories(out / "tiny/snapshots/seed-9");
   std::ofstream(out / "tiny/snapshots/seed-9/final.data") << "a former run's\n";
   write_figure(out.string(), f);
-  EXPECT_EQ(slurp(out / "tiny/snapshots/seed-5/final.data"), "final of seed 5\n");
-  EXPECT_EQ(slurp(out / "tiny/snapshots/seed-5/inflection.data"), "inflection of seed 5\n");
+  EXPECT_EQ(read_file(out / "tiny/snapshots/seed-5/final.data"), "final of seed 5\n");
+  EXPECT_EQ(read_file(out / "tiny/snapshots/seed-5/inflection.data"), "inflection of seed 5\n");
   EXPECT_FALSE(fs::exists(out / "tiny/snapshots/seed-5/final.xyz"));
   EXPECT_FALSE(fs::exists(out / "tiny/snapshots/seed-9")) << "a former run's structures stayed";
   EXPECT_TRUE(fs::exists(out / "tiny/curve.csv"));

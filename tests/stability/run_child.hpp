@@ -19,6 +19,8 @@
 
 #include <gtest/gtest.h>
 
+#include "../support/read_file.hpp"
+
 namespace vem::testing {
 
 struct ChildResult {
@@ -50,12 +52,7 @@ inline std::string scratch(const std::string& name) {
   return dir;
 }
 
-inline std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using vem::test_support::read_file;
 
 // argv[0] is the program; stdout/stderr go to files next to `log_base`.
 inline ChildResult run_child(const std::vector<std::string>& argv, const std::string& log_base,
@@ -91,8 +88,8 @@ inline ChildResult run_child(const std::vector<std::string>& argv, const std::st
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.max_rss_kb = ru.ru_maxrss;
-  r.out = slurp(out);
-  r.err = slurp(err);
+  r.out = read_file(out);
+  r.err = read_file(err);
   return r;
 }
 
