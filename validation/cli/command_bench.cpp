@@ -148,7 +148,6 @@ int run(const BenchArgs& a, const std::string& command_line) {
      << " repetitions interleaved\n\n"
      << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | listed pairs / particle | rebuilds / 1000 steps | displacement measurements / 1000 steps | bytes / particle |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|\n";
-  std::ofstream csv_dummy;
   std::ostringstream csv;
   csv << "code,state,damping,threads,median,min,max,listed_pairs_per_particle,rebuilds_per_1000,measurements_per_1000,bytes_per_particle\n";
   char line[256];
