@@ -51,7 +51,7 @@ class FireStepper final : public Stepper {
     for (std::uint64_t n = 0; n < steps; ++n, ++done) {
       if (due) {
         ctx.neighbors.build(s, ctx.box);
-        schedule_.rebuilt();
+        schedule_.rebuilt(ctx);
         stale_ = false;
       }
       compute_forces(ctx, NoShear{}, pair_scale_);
@@ -106,6 +106,10 @@ class FireStepper final : public Stepper {
 
   std::string name() const override { return "frictionless+fire"; }
   std::size_t tangential_state_size() const override { return 0; }
+  std::size_t memory_bytes() const override {
+    return powers_.capacity() * sizeof(Powers) + scratch_.capacity() * sizeof(StepSums) +
+           pair_scale_.capacity() * sizeof(double);
+  }
 
  private:
   FireParams p_;

@@ -10,6 +10,7 @@
 #include "contact_laws.hpp"
 #include "parallel.hpp"
 #include "step_context.hpp"
+#include "tight_resize.hpp"
 
 namespace vem::dem {
 
@@ -110,7 +111,7 @@ inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_
   // the reaction -d s of every pair that row i holds, d recomputed from the same operands, so it
   // is the exact negative of i's term (Newton's third law to the last bit). Each particle's sum
   // runs in a fixed order (own row, then owners ascending) whatever the thread count.
-  pair_scale.resize(ctx.neighbors.entries());
+  resize_tight(pair_scale, ctx.neighbors.entries());
   double* scale = pair_scale.data();
   parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, scale); },
                       rows_cost, min_blocks, runs);

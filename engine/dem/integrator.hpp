@@ -8,8 +8,8 @@
 // summed in fixed blocks so the value does not depend on the thread count, and the largest
 // |v(n+1/2)|^2: the stepper bounds how far any particle moved since the list's build by summing
 // max |v| dt, and measures the displacements themselves only when that bound reaches the rule
-// (stepper.cpp). Measuring them here, every step, held a third of the update's time (the reference
-// positions and radii are two more arrays to stream, and a square root per particle).
+// (rebuild_schedule.hpp). Measuring them here, every step, held a third of the update's time (the
+// reference is one more array to stream, and a square root per particle).
 #include <algorithm>
 #include <type_traits>
 #include <vector>

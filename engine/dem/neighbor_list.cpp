@@ -1,10 +1,12 @@
 #include "neighbor_list.hpp"
 
 #include "parallel.hpp"
+#include "tight_resize.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -16,10 +18,17 @@ namespace {
 
 int thread_count() {
 #ifdef _OPENMP
-  return std::min(omp_get_max_threads(), 256);  // row_thread_ holds a byte
+  return omp_get_max_threads();
 #else
   return 1;
 #endif
+}
+
+// Share t of `team` of run r: every threaded pass over rows takes the same share of every run.
+std::pair<std::size_t, std::size_t> share_of(const Segments& runs, std::size_t r, int t, int team) {
+  const std::size_t first = runs.bounds[r], len = runs.bounds[r + 1] - first;
+  return {first + len * static_cast<std::size_t>(t) / static_cast<std::size_t>(team),
+          first + len * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team)};
 }
 
 int cell_index_1d(double x, double cell, int n) {
@@ -53,10 +62,7 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
   // Rounding a coordinate in [0, l) to float moves it by at most l 2^-24, so a separation's
   // length by at most sqrt(3) l 2^-23 and a radius sum by at most l 2^-24: l 2^-21 covers both.
   margin_ = std::ldexp(std::max({edges[0], edges[1], edges[2]}), -21);
-  std::size_t first = 0;
   for (auto& g : grids_) {
-    g.first = first;
-    first += g.count;
     if (g.count == 0) continue;
     const double one_per_cell = std::cbrt(box.volume() / static_cast<double>(g.count));
     const double target = std::max(2.0 * g.r_max + skin_, one_per_cell);
@@ -67,33 +73,28 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
     g.start.assign(static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2] + 1, 0);
     g.packed.resize(g.count);
   }
-  // Counting sort by cell; indices ascend within a cell because i ascends.
-  // row_start_ serves as scratch for each particle's cell until build() fills it.
-  std::vector<std::uint32_t>& cell_of = row_start_;
-  cell_of.resize(state.size());
+  // Counting sort by cell; indices ascend within a cell because i ascends. The cell is found
+  // twice (count, then place) rather than kept: scratch for it would be 4 bytes per particle.
   for (std::size_t i = 0; i < state.size(); ++i) {
     Grid& g = grids_[state.species[i]];
-    const int c = g.cell_of(state.position[i]);
-    cell_of[i] = static_cast<std::uint32_t>(c);
-    ++g.start[static_cast<std::size_t>(c) + 1];
+    ++g.start[static_cast<std::size_t>(g.cell_of(state.position[i])) + 1];
   }
   for (auto& g : grids_)
     for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
-  visit_.resize(state.size());
   for (std::size_t i = 0; i < state.size(); ++i) {
     Grid& g = grids_[state.species[i]];
     // start[c] is the next free slot of cell c during the fill, and start[c + 1] after it.
-    const std::uint32_t slot = g.start[cell_of[i]]++;
-    visit_[g.first + slot] = static_cast<std::uint32_t>(i);
+    const std::uint32_t slot = g.start[static_cast<std::size_t>(g.cell_of(state.position[i]))]++;
     const Vec3& x = state.position[i];
     g.packed[slot] = {static_cast<float>(x.x), static_cast<float>(x.y), static_cast<float>(x.z),
-                      static_cast<float>(state.radius[i])};
+                      static_cast<std::uint32_t>(i)};
   }
   for (auto& g : grids_) {
     if (g.count == 0) continue;
     for (std::size_t c = g.start.size() - 1; c > 0; --c) g.start[c] = g.start[c - 1];
     g.start[0] = 0;
   }
+  packed_count_ = state.size();
 }
 
 // Which pairs row i keeps from grid b (species of i: a):
@@ -107,32 +108,31 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
 std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
                                    std::vector<std::uint32_t>& out, std::size_t pos) const {
   const Vec3 xi = state.position[i];
-  // The candidates' positions and radii are floats (Grid::Entry): row i's own are rounded the
-  // same way, so both rows of a pair see the same separation, and the cut is widened by margin_,
-  // which bounds the rounding: every pair closer than r_i + r_j + skin is listed, and the few
-  // listed beyond it are never in contact (the force kernel tests the exact separation).
+  // The candidates' positions are floats (Grid::Entry): row i's own is rounded the same way, so
+  // both rows of a pair see the same separation, and the cut is widened by margin_, which bounds
+  // the rounding of it and of the radii: every pair closer than R_a + R_b + skin is listed, and
+  // the few listed beyond it are never in contact (the force kernel tests the exact separation).
   const Vec3 xi_f{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)};
-  const double ri = static_cast<float>(state.radius[i]);
   const std::uint8_t a = state.species[i];
   const double r_max_a = grids_[a].r_max;
   const std::uint32_t self = static_cast<std::uint32_t>(i);
-  const double cut0 = ri + skin_ + margin_;
+  const double cut0 = static_cast<double>(static_cast<float>(r_max_a)) + skin_ + margin_;
   constexpr std::uint32_t kNever = 0xffffffffu;
   // Appends the kept candidates of packed[begin, end): within the cut, and either at or after
   // `free_from` or allowed by index (j > i, or j < i when `keep_lower`). Branch-free: every
   // candidate is written, the cursor advances for those kept.
   auto scan_run = [&](const Grid& g, std::uint32_t begin, std::uint32_t end, std::uint32_t free_from,
                       bool keep_lower) {
-    if (pos + (end - begin) > out.size()) out.resize(2 * (pos + (end - begin)) + 64);
+    grow_for(out, pos + (end - begin));
     std::uint32_t* dst = out.data();
     const Grid::Entry* packed = g.packed.data();
-    const std::uint32_t* who = visit_.data() + g.first;
+    const double cut = cut0 + static_cast<double>(static_cast<float>(g.r_max));
+    const double cut2 = cut * cut;
     for (std::uint32_t k = begin; k < end; ++k) {
       const Vec3 d = box.min_image(xi_f - Vec3{packed[k].x, packed[k].y, packed[k].z});
-      const double cut = cut0 + packed[k].radius;
-      const std::uint32_t j = who[k];
+      const std::uint32_t j = packed[k].index;
       dst[pos] = j;
-      pos += static_cast<std::size_t>((dot(d, d) < cut * cut) &
+      pos += static_cast<std::size_t>((dot(d, d) < cut2) &
                                       ((k >= free_from) | (j > self) | (keep_lower & (j < self))));
     }
   };
@@ -204,15 +204,32 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
   return pos;
 }
 
+std::size_t NeighborList::scan_share(int t, int team, const ParticleState& state, const PeriodicBox& box,
+                                     std::vector<std::uint32_t>& out, bool absolute) {
+  std::size_t pos = 0;
+  for (std::size_t r = 0; r < runs_.count; ++r) {
+    const auto [begin, end] = share_of(runs_, r, t, team);
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t row = pos;
+      pos = scan_row(i, state, box, out, pos);
+      offsets_[i + 1] = static_cast<std::uint32_t>(absolute ? pos : pos - row);
+    }
+  }
+  return pos;
+}
+
 void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   const std::size_t n = state.size();
   runs_ = Segments::of_species(state.species);
   bin(state, box);
   const int threads = n >= static_cast<std::size_t>(kParallelMin) ? thread_count() : 1;
-  thread_rows_.resize(static_cast<std::size_t>(threads));
-  row_start_.resize(n);
-  row_thread_.resize(n);
   offsets_.resize(n + 1);
+  offsets_[0] = 0;
+  // Rows are scanned in particle order (Morton order within a species: consecutive rows share
+  // their candidates in cache). On one thread they are written in place; on several, each
+  // thread takes the same share of every species' run, as the force passes do (Segments), into
+  // a buffer of its own, and the buffers are then copied into place by the same threads.
+  bool in_place = false;
 #pragma omp parallel num_threads(threads)
   {
     // The team may be smaller than asked (a build inside another parallel region runs on a team
@@ -224,50 +241,45 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
     const int t = 0;
     const int team = 1;
 #endif
-    // Rows are scanned cell by cell (consecutive rows share their candidates in cache) and
-    // written to this thread's buffer; the list is then assembled in particle order. Each thread
-    // takes the same share of every grid's cells: rows of one species cost about the same (an S
-    // row tests about three times the candidates of a V row in the dense state), and the first
-    // share of every grid's cells (z-major) is about the first share of every species' Morton
-    // order, where the force passes put the same thread (Segments).
-    auto& rows = thread_rows_[static_cast<std::size_t>(t)];
-    std::size_t pos = 0;
-    for (const Grid& g : grids_) {
-      const std::size_t begin = g.first + g.count * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
-      const std::size_t end = g.first + g.count * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team);
-      for (std::size_t v = begin; v < end; ++v) {
-        const std::size_t i = visit_[v];
-        row_start_[i] = static_cast<std::uint32_t>(pos);
-        row_thread_[i] = static_cast<std::uint8_t>(t);
-        pos = scan_row(i, state, box, rows, pos);
-        offsets_[i + 1] = static_cast<std::uint32_t>(pos) - row_start_[i];
+    if (team == 1) {
+      indices_.resize(indices_.capacity());
+      indices_.resize(scan_share(0, 1, state, box, indices_, true));
+      in_place = true;
+    } else {
+#pragma omp single
+      thread_rows_.resize(static_cast<std::size_t>(team));
+      auto& rows = thread_rows_[static_cast<std::size_t>(t)];
+      rows.resize(rows.capacity());
+      scan_share(t, team, state, box, rows, false);
+#pragma omp barrier
+#pragma omp single
+      {
+        for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
+        resize_tight(indices_, offsets_[n]);
+        resize_tight(owners_, offsets_[n]);
+      }
+      std::size_t pos = 0;
+      for (std::size_t r = 0; r < runs_.count; ++r) {
+        const auto [begin, end] = share_of(runs_, r, t, team);
+        const std::size_t count = offsets_[end] - offsets_[begin];
+        std::copy(rows.begin() + static_cast<std::ptrdiff_t>(pos), rows.begin() + static_cast<std::ptrdiff_t>(pos + count),
+                  indices_.begin() + offsets_[begin]);
+        pos += count;
+        for (std::size_t i = begin; i < end; ++i)
+          std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
       }
     }
   }
-  offsets_[0] = 0;
-  for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-  indices_.resize(offsets_[n]);
-  owners_.resize(offsets_[n]);
-  constexpr std::size_t kRows = 64;
-  const std::size_t blocks = (n + kRows - 1) / kRows;
-  parallel_for_blocks(
-      blocks,
-      [&](std::size_t b) {
-        for (std::size_t i = b * kRows; i < std::min(n, (b + 1) * kRows); ++i) {
-          const std::uint32_t* src = thread_rows_[row_thread_[i]].data() + row_start_[i];
-          std::copy(src, src + (offsets_[i + 1] - offsets_[i]), indices_.begin() + offsets_[i]);
-          std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
-        }
-      },
-      [&](std::size_t b) { return static_cast<std::size_t>(offsets_[std::min(n, b * kRows)]) + b * kRows; },
-      threads > 1 ? 1 : static_cast<long long>(blocks) + 1, runs_.in_blocks(kRows));
+  if (in_place) {
+    resize_tight(owners_, indices_.size());
+    for (std::size_t i = 0; i < n; ++i)
+      std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
+  }
   if (kind_ == ListKind::half) build_partners();
   else {
     partner_offsets_.clear();
     partners_.clear();
   }
-  reference_position_ = state.position;
-  reference_radius_ = state.radius;
   ++builds_;
 }
 
@@ -278,20 +290,18 @@ void NeighborList::build_partners() {
   partner_offsets_.assign(n + 1, 0);
   for (std::uint32_t j : indices_) ++partner_offsets_[j + 1];
   for (std::size_t j = 0; j < n; ++j) partner_offsets_[j + 1] += partner_offsets_[j];
-  partners_.resize(indices_.size());
-  std::vector<std::uint32_t>& next = row_start_;  // scratch: free once the rows are assembled
-  std::copy(partner_offsets_.begin(), partner_offsets_.end() - 1, next.begin());
+  resize_tight(partners_, indices_.size());
+  // partner_offsets_[j] is j's next free slot during the fill, and j + 1's start after it.
   for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k)
-      partners_[next[indices_[k]]++] = k;
+    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) partners_[partner_offsets_[indices_[k]]++] = k;
+  for (std::size_t j = n; j > 0; --j) partner_offsets_[j] = partner_offsets_[j - 1];
+  partner_offsets_[0] = 0;
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  std::size_t b = (offsets_.capacity() + indices_.capacity() + owners_.capacity() + row_start_.capacity() + visit_.capacity() +
-                   partner_offsets_.capacity() + partners_.capacity()) *
-                      sizeof(std::uint32_t) +
-                  row_thread_.capacity() + reference_position_.capacity() * sizeof(Vec3) +
-                  reference_radius_.capacity() * sizeof(double);
+  std::size_t b = (offsets_.capacity() + indices_.capacity() + owners_.capacity() + partner_offsets_.capacity() +
+                   partners_.capacity()) *
+                  sizeof(std::uint32_t);
   for (const auto& rows : thread_rows_) b += rows.capacity() * sizeof(std::uint32_t);
   for (const auto& g : grids_) b += g.start.capacity() * sizeof(std::uint32_t) + g.packed.capacity() * sizeof(Grid::Entry);
   return b;
@@ -305,18 +315,22 @@ NeighborList::Displacement NeighborList::displacement(const ParticleState& state
   ++checks_;
   const std::size_t n = state.size();
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (reference_position_.size() != n || reference_radius_.size() != n || offsets_.size() != n + 1)
-    return {kInf, kInf, kInf};
+  if (packed_count_ != n || offsets_.size() != n + 1) return {kInf, kInf, kInf};
   double worst = 0.0, moved = 0.0, grown = -kInf;
-  const long long count = static_cast<long long>(n);
+  // Slot by slot of the packed copy (cell order): its float positions are the reference.
+  for (const Grid& g : grids_) {
+    const Grid::Entry* packed = g.packed.data();
+    const double r_max = g.r_max;
+    const long long count = static_cast<long long>(g.count);
 #pragma omp parallel for schedule(static) reduction(max : worst, moved, grown) if (count >= kParallelMin)
-  for (long long k = 0; k < count; ++k) {
-    const auto i = static_cast<std::size_t>(k);
-    const double d = norm(box.min_image(state.position[i] - reference_position_[i]));
-    const double g = state.radius[i] - reference_radius_[i];
-    worst = std::max(worst, d + g);
-    moved = std::max(moved, d);
-    grown = std::max(grown, g);
+    for (long long k = 0; k < count; ++k) {
+      const Grid::Entry& e = packed[k];
+      const double d = norm(box.min_image(state.position[e.index] - Vec3{e.x, e.y, e.z}));
+      const double grew = state.radius[e.index] - r_max;
+      worst = std::max(worst, d + grew);
+      moved = std::max(moved, d);
+      grown = std::max(grown, grew);
+    }
   }
   return {worst, moved, grown};
 }

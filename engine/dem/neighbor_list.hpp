@@ -9,15 +9,19 @@
 //   and hands the reaction to j through that index, again with no atomics and in a fixed order.
 // Either way forces do not depend on the thread count.
 //
-// Pair (i, j) is listed when |x_i - x_j| < r_i + r_j + skin at build time (and may be up to
-// margin() beyond: the scan reads float copies of the positions). The list stays valid
-// while max_i (|x_i - x_i,0| + (r_i - r_i,0)) < skin / 2: growth counts like displacement.
+// The scan reads a float copy of each position (x0, the reference) and takes every particle of
+// species b as large as the largest, R_b (the paper's species are monodisperse: then this is
+// every particle's radius). Pair (i, j) is listed when |x0_i - x0_j| < R_a + R_b + skin, and
+// may be up to margin() beyond (rounding). The list stays valid while
+//   max_i (|x_i - x0_i| + (r_i - R_a)) < skin / 2:
+// growth counts like displacement. The reference costs no memory of its own: it is the grids'
+// packed copy, which the rule reads back.
 //
 // Radius ratios from 1:200 (voids start at 0.005 r_S) to 3:1 are handled without cells of the
 // largest size: species b is binned on its own grid, whose cell edge is
-//   max(2 r_max,b + skin, (V / N_b)^(1/3))
+//   max(2 R_b + skin, (V / N_b)^(1/3))
 // (about one particle per cell at least), and particle i of species a scans the cells of grid b
-// within ceil((r_max,a + r_max,b + skin) / cell edge) in each direction: a wider stencil where
+// within ceil((R_a + R_b + skin) / cell edge) in each direction: a wider stencil where
 // large particles meet small cells.
 #include <cstddef>
 #include <cstdint>
@@ -37,8 +41,9 @@ class NeighborList {
   explicit NeighborList(double skin = 0.0, ListKind kind = ListKind::full) : skin_(skin), kind_(kind) {}
 
   double skin() const { return skin_; }
-  // Pairs are listed when closer than r_i + r_j + skin + margin() in the float copy the scan reads
-  // (m, l_max 2^-21 for the box's longest edge l_max): every pair within r_i + r_j + skin is.
+  // Pairs are listed when closer than R_a + R_b + skin + margin() in the float copy the scan reads
+  // (m, l_max 2^-21 for the box's longest edge l_max): every pair within R_a + R_b + skin is. It
+  // also bounds |x - x0| right after a build (the float copy's rounding).
   double margin() const { return margin_; }
   ListKind kind() const { return kind_; }
   void set_skin(double skin) { skin_ = skin; }
@@ -48,8 +53,9 @@ class NeighborList {
   // True when some particle moved plus grew by skin/2 or more since the last build (or never built).
   bool needs_rebuild(const ParticleState& state, const PeriodicBox& box) const;
   // The rebuild rule's measure since the last build (m): `worst` is max_i (|x_i - x0_i| +
-  // (r_i - r0_i)), which needs_rebuild compares with skin / 2; `moved` is max_i |x_i - x0_i| and
-  // `grown` max_i (r_i - r0_i). All infinite when the list was not built for these particles.
+  // (r_i - R_a)), which needs_rebuild compares with skin / 2; `moved` is max_i |x_i - x0_i| and
+  // `grown` max_i (r_i - R_a), with x0 the float reference and R_a the largest radius of i's
+  // species at the build. All infinite when the list was not built for these particles.
   struct Displacement {
     double worst, moved, grown;
   };
@@ -75,9 +81,6 @@ class NeighborList {
   // The runs of one species in particle order at the last build: every threaded loop over
   // particles splits them alike (parallel.hpp).
   const Segments& runs() const { return runs_; }
-  // Positions and radii at the last build, for the rebuild rule.
-  const std::vector<Vec3>& reference_positions() const { return reference_position_; }
-  const std::vector<double>& reference_radii() const { return reference_radius_; }
   std::size_t builds() const { return builds_; }
   std::size_t memory_bytes() const;  // heap held by the list and its grids
 
@@ -85,13 +88,14 @@ class NeighborList {
   struct Grid {
     int n[3] = {1, 1, 1};      // cells per dimension
     double cell[3] = {1, 1, 1};  // cell edge per dimension, m
-    double r_max = 0.0;
+    double r_max = 0.0;          // m, R_b: the largest radius of the species at the build
     std::vector<std::uint32_t> start;  // size cells + 1, into `packed`
-    std::size_t first = 0;             // this grid's members are visit_[first, first + count)
-    // Position and radius in member order: a cell's candidates are read from contiguous memory.
-    // Floats (16 bytes, not 32): the scan widens its cut by margin_ to cover the rounding.
+    // Members cell by cell, ascending index in a cell: a cell's candidates are read from
+    // contiguous memory. Floats (16 bytes, not 28): the scan widens its cut by margin_ to cover
+    // the rounding, and the rebuild rule measures from these very values.
     struct Entry {
-      float x, y, z, radius;
+      float x, y, z;
+      std::uint32_t index;  // the particle
     };
     std::vector<Entry> packed;
     std::size_t count = 0;
@@ -102,23 +106,23 @@ class NeighborList {
   // Appends row i to out at pos (growing out as needed); returns the new end.
   std::size_t scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
                        std::vector<std::uint32_t>& out, std::size_t pos) const;
+  // Rows of the runs' share `t` of `team`, in particle order, appended to out from 0; sets
+  // offsets_[i + 1] to row i's length (or to its end in out when `absolute`). Returns the end.
+  std::size_t scan_share(int t, int team, const ParticleState& state, const PeriodicBox& box,
+                         std::vector<std::uint32_t>& out, bool absolute);
   void build_partners();
 
   double skin_;
   double margin_ = 0.0;  // m, bound on the float rounding of a separation plus a radius sum
   ListKind kind_;
   std::vector<Grid> grids_;
-  std::vector<std::vector<std::uint32_t>> thread_rows_;
-  std::vector<std::uint32_t> visit_;      // particle indices, grid by grid, cell by cell, ascending in a cell
-  std::vector<std::uint32_t> row_start_;  // row i's start in its thread's buffer
-  std::vector<std::uint8_t> row_thread_;  // the thread that scanned row i
+  std::vector<std::vector<std::uint32_t>> thread_rows_;  // builds on several threads: each one's rows
+  std::size_t packed_count_ = 0;                         // particles binned at the last build
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint32_t> owners_;
   std::vector<std::uint32_t> partner_offsets_;  // half lists: size n + 1, into partners_
   std::vector<std::uint32_t> partners_;          // entries, grouped by partner
-  std::vector<Vec3> reference_position_;
-  std::vector<double> reference_radius_;
   Segments runs_;
   std::size_t builds_ = 0;
   mutable std::size_t checks_ = 0;

@@ -2,8 +2,8 @@
 // When to rebuild the neighbour list: NeighborList::needs_rebuild's rule (some particle moved
 // plus grew by skin/2 since the build), without measuring the displacements at every step.
 //
-// Measuring streams the reference positions and radii and takes a square root per particle (it
-// held a third of the update's time). Between measurements the rule is bounded instead: no
+// Measuring streams the reference (the list's packed float copy) and takes a square root per
+// particle (it held a third of the update's time). Between measurements the rule is bounded instead: no
 // particle moved farther than `travel_`, the displacement measured last plus the sum of
 // max_i |v_i| dt over the steps since (with slack for rounding), and none grew more than
 // `grown_` (radii change only between advances). While travel + grown stays below skin/2 so does
@@ -26,8 +26,12 @@ class RebuildSchedule {
     absolute_ = std::ldexp(std::max({l.x, l.y, l.z}), -48);
     return measure(ctx);
   }
-  // After a build: x = x0 and r = r0.
-  void rebuilt() { travel_ = grown_ = 0.0; }
+  // After a build: x0 is x rounded to float (within the list's margin of it), and no radius
+  // exceeds its species' largest.
+  void rebuilt(const StepContext& ctx) {
+    travel_ = ctx.neighbors.margin();
+    grown_ = 0.0;
+  }
   // After a step that moved every particle by v dt with max_i |v_i|^2 = speed_squared (m^2/s^2),
   // dt in s. True when the list is due for a rebuild before the next step.
   bool after_step(const StepContext& ctx, double speed_squared, double dt) {

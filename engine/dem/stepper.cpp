@@ -75,7 +75,7 @@ class StepperImpl final : public Stepper {
     for (std::uint64_t n = 0; n < steps; ++n, ++done) {
       if (due) {
         rebuild(ctx);
-        schedule_.rebuilt();
+        schedule_.rebuilt(ctx);
       }
       if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
       else compute_forces(ctx, Shear{}, pair_scale_);
@@ -96,6 +96,10 @@ class StepperImpl final : public Stepper {
     return std::string(Shear::kHasState ? "frictional" : "frictionless") + "+" + Damping::kName;
   }
   std::size_t tangential_state_size() const override { return store_.springs.size(); }
+  std::size_t memory_bytes() const override {
+    return store_.springs.capacity() * sizeof(Vec3) + pair_scale_.capacity() * sizeof(double) +
+           scratch_.capacity() * sizeof(StepSums) + pending_.capacity() * sizeof(SpringRecord);
+  }
 
   std::vector<SpringRecord> export_springs(const NeighborList& list) const override {
     if constexpr (Shear::kHasState) return store_.records(list);

@@ -55,6 +55,8 @@ class Stepper {
                          std::uint64_t& done) = 0;
   virtual std::string name() const = 0;
   virtual std::size_t tangential_state_size() const = 0;  // springs allocated (0 when frictionless)
+  // Heap held between steps (bytes): springs, the half list's pair scales, reduction scratch.
+  virtual std::size_t memory_bytes() const = 0;
   virtual std::vector<SpringRecord> export_springs(const NeighborList&) const { return {}; }
   virtual void import_springs(const NeighborList&, const std::vector<SpringRecord>&) {}
   // Forces the next step to rebuild the neighbour list (radii or particles changed).

@@ -6,7 +6,8 @@
 // v dt reach the subnormal range, where each operation costs about a hundred cycles instead of
 // a few. `vem bench` measured the early state (few contacts) at 17.8 M particle-steps/s with
 // viscous damping and 29.5 - 41 with subnormals flushed (docs/performance.md). Physically such a
-// number is zero: a velocity of 1e-308 m/s moves a particle by one r_S in about 1e290 s.
+// number is zero: a velocity of 1e-308 m/s moves a particle by one r_S in r_S 1e308 s/m, more than
+// 1e290 s for any r_S above 1e-18 m.
 //
 // The scope sets flush-to-zero and denormals-are-zero (SSE's MXCSR) on the calling thread and,
 // when `threaded`, on every thread of the OpenMP team the kernels use, and restores each

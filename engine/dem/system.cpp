@@ -42,7 +42,7 @@ std::size_t System::memory_bytes() const {
   return (s.position.capacity() + s.velocity.capacity() + s.force.capacity() + s.angular_velocity.capacity() +
           s.torque.capacity()) * sizeof(Vec3) +
          (s.radius.capacity() + s.inv_mass.capacity() + s.inv_inertia.capacity()) * sizeof(double) +
-         s.species.capacity() + neighbors_.memory_bytes() + stepper_->tangential_state_size() * sizeof(Vec3);
+         s.species.capacity() + neighbors_.memory_bytes() + stepper_->memory_bytes();
 }
 
 void System::refresh_derived() {

@@ -254,6 +254,85 @@ TEST_P(ListKinds, BuildInsideAnotherParallelRegionScansEveryRow) {
   EXPECT_FALSE(inner_a.offsets().empty());
 }
 
+TEST_P(ListKinds, MeasuresFromTheFloatCopyAndListsBySpeciesLargestRadius) {
+  // The rule's reference is the scan's float copy of the positions, and each particle is listed
+  // as large as the largest of its species, R_a. Right after a build the measure is the float
+  // rounding (within margin) and no particle has grown; a particle smaller than R_a may move up to
+  // skin/2 + R_a - r_i before the rule trips, and no contact is missed while it does.
+  const PeriodicBox box = PeriodicBox::cube(10.0);
+  Random rng(17);
+  // Species 0 holds two radii; species 1 one.
+  ParticleState st = test::random_scene(rng, box, {{0, 0.4, 150}, {0, 0.2, 150}, {1, 0.05, 300}}, 0.0, 0.0);
+  const double skin = 0.15;
+  NeighborList list(skin, GetParam());
+  list.build(st, box);
+  const NeighborList::Displacement at_build = list.displacement(st, box);
+  EXPECT_GT(at_build.moved, 0.0);  // random doubles are not floats
+  EXPECT_LE(at_build.moved, list.margin());
+  EXPECT_EQ(at_build.grown, 0.0);  // the largest of each species
+  EXPECT_LE(at_build.worst, list.margin());
+  auto largest = [&](std::uint32_t i) { return st.species[i] == 0 ? 0.4 : 0.05; };
+  std::size_t small_pairs = 0;
+  for (std::uint32_t i = 0; i < st.size(); ++i)
+    for (std::uint32_t j = i + 1; j < st.size(); ++j) {
+      const Vec3 d = test::nearest_image(st.position[i] - st.position[j], box.edges());
+      const double cut = largest(i) + largest(j) + skin;
+      if (dot(d, d) < cut * cut) {
+        EXPECT_TRUE(listed(list, i, j)) << i << "-" << j;
+        small_pairs += st.radius[i] + st.radius[j] + skin < cut && dot(d, d) >= std::pow(st.radius[i] + st.radius[j] + skin, 2);
+      }
+      if (dot(d, d) >= (cut + list.margin()) * (cut + list.margin())) {
+        EXPECT_FALSE(listed(list, i, j)) << i << "-" << j;
+      }
+    }
+  EXPECT_GT(small_pairs, 10u);  // pairs listed only because R_a exceeds r_i
+  expect_well_formed(list);
+  // Particle 200 has r = 0.2 in species 0 (R = 0.4): it may move 0.075 + 0.2 less the rounding.
+  ASSERT_EQ(st.radius[200], 0.2);
+  ParticleState moved = st;
+  moved.position[200] = box.wrap(moved.position[200] + Vec3{0.27, 0.0, 0.0});
+  EXPECT_FALSE(list.needs_rebuild(moved, box));
+  for (std::uint32_t j = 0; j < moved.size(); ++j) {
+    if (j == 200) continue;
+    const Vec3 d = test::nearest_image(moved.position[200] - moved.position[j], box.edges());
+    const double contact = moved.radius[200] + moved.radius[j];
+    if (dot(d, d) < contact * contact) {
+      EXPECT_TRUE(listed(list, 200, j)) << "contact 200-" << j << " missed";
+    }
+  }
+  moved.position[200] = box.wrap(st.position[200] + Vec3{0.28, 0.0, 0.0});
+  EXPECT_TRUE(list.needs_rebuild(moved, box));
+  // Growing past R_a counts like displacement.
+  ParticleState grown = st;
+  grown.radius[0] = 0.4 + 0.076;
+  EXPECT_TRUE(list.needs_rebuild(grown, box));
+  grown.radius[0] = 0.4 + 0.074;
+  EXPECT_FALSE(list.needs_rebuild(grown, box));
+}
+
+TEST(NeighborList, HoldsAtMostAnEighthMoreThanItsEntriesAfterTheListGrows) {
+  // std::vector's growth doubles: a list that outgrew its capacity by a few entries would hold
+  // twice the memory it needs from then on. The list, its transposed index and the grids hold
+  // their size plus at most an eighth, and no copy of the positions besides the grids' floats.
+  const PeriodicBox box = PeriodicBox::cube(16.0);
+  Random rng(3);
+  const ParticleState st = test::random_scene(rng, box, {{0, 0.5, 3000}, {1, 0.25, 2000}}, 0.0, 0.0);
+  const int saved_threads = omp_get_max_threads();
+  omp_set_num_threads(1);  // rows written in place: no per-thread buffers
+  NeighborList list(0.1, ListKind::half);
+  list.build(st, box);
+  const std::size_t small = list.entries();
+  list.set_skin(0.2);  // more pairs: the arrays must grow
+  list.build(st, box);
+  omp_set_num_threads(saved_threads);
+  const std::size_t n = st.size(), e = list.entries();
+  ASSERT_GT(e, small + small / 10);
+  const std::size_t exact = (2 * (n + 1) + 3 * e) * sizeof(std::uint32_t) + 16 * n;  // offsets, rows, packed copy
+  const std::size_t cells = 2 * n + 2;  // a grid has at most about one cell per member
+  EXPECT_GE(list.memory_bytes(), exact);
+  EXPECT_LE(list.memory_bytes(), exact + (3 * e / 8 + 3) * sizeof(std::uint32_t) + cells * sizeof(std::uint32_t));
+}
+
 INSTANTIATE_TEST_SUITE_P(FullAndHalf, ListKinds, ::testing::Values(ListKind::full, ListKind::half),
                          [](const auto& info) { return info.param == ListKind::full ? "full" : "half"; });
 

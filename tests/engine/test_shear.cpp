@@ -129,6 +129,29 @@ TEST(Shear, SystemSlidingPairBuildsSpringToCapWithTorque) {
   EXPECT_EQ(springs[0].force.y, -springs[1].force.y);
 }
 
+TEST(Shear, MemoryCountsWhatTheStepperKeepsBetweenSteps) {
+  // System::memory_bytes is what `vem bench` reports per particle. Besides the particle arrays and
+  // the list it must count the stepper's per-entry state: the half list's pair scales (one double
+  // per entry) when frictionless, the shear springs (one Vec3 per entry) when frictional.
+  const std::vector<Species> sp = {{"a", 1000.0, 2e5, 1e5, 0.0}, {"b", 2000.0, 1e5, 5e4, 0.0}};
+  auto cfg = make_config(sp, PeriodicBox::cube(6.0), 0.2, DampingKind::local, 0.7, 0.3);
+  Random rng(8);
+  const ParticleState st = test::random_scene(rng, cfg.box, {{0, 0.5, 40}, {1, 0.3, 40}}, 0.8, 0.1);
+  const std::size_t n = st.size();
+  {
+    System sys(cfg, st);
+    sys.advance(20);
+    ASSERT_EQ(sys.neighbors().kind(), ListKind::half);
+    const std::size_t particles = n * (3 * sizeof(Vec3) + 2 * sizeof(double) + 1);
+    EXPECT_GE(sys.memory_bytes(), particles + sys.neighbors().memory_bytes() + sys.neighbors().entries() * sizeof(double));
+  }
+  cfg.species[0].mu = 0.5;
+  System sys(cfg, st);
+  sys.advance(20);
+  const std::size_t particles = n * (5 * sizeof(Vec3) + 3 * sizeof(double) + 1);
+  EXPECT_GE(sys.memory_bytes(), particles + sys.neighbors().memory_bytes() + sys.neighbors().entries() * sizeof(Vec3));
+}
+
 TEST(Shear, FrictionlessSceneAllocatesNoTangentialState) {
   const std::vector<Species> sp = {{"a", 1000.0, 2e5, 1e5, 0.0}, {"b", 2000.0, 1e5, 5e4, 0.0}};
   auto cfg = make_config(sp, PeriodicBox::cube(6.0), 0.2, DampingKind::local, 0.7, 0.3);
