@@ -92,7 +92,10 @@ void BM_Integrator(benchmark::State& state) {
   ParticleState st = sys.state();
   NeighborList list(sys.config().skin);
   StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
-  list.build(st, sys.box());  // the update also measures displacements from the list's build
+  list.build(st, sys.box());
+  // The forces stay those of the first step, so the velocities drift from iteration to
+  // iteration; the update's work per particle does not depend on their values (no subnormals
+  // arise while they grow).
   std::vector<StepSums> scratch;
   const LocalDamping damping{0.7};
   for (auto _ : state) benchmark::DoNotOptimize(integrate(ctx, damping, scratch));
