@@ -9,7 +9,9 @@
 //   ViscousDamping: F/m - (2 zeta / t0) v              c = 2 zeta m / t0, mass-proportional
 // The viscous term is explicit (uses v(n-1/2)), not semi-implicit. LIGGGHTS equivalent of the
 // viscous policy: fix viscous with gamma scaled per type as 2 zeta m_type / t0.
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace vem::dem {
 
@@ -22,11 +24,13 @@ struct LocalDamping {
   static constexpr const char* kName = "local";
   double d = 0.7;  // dimensionless
   double acceleration(double f, double v, double inv_mass) const {
-    // Arithmetic, not selects: the sign of v flips unpredictably in a jammed packing, and
-    // compilers turn the selects into branches.
-    const double sgn = static_cast<double>(v > 0.0) - static_cast<double>(v < 0.0);
-    const double abs_f = std::fabs(f);
-    return (f - d * abs_f * sgn) * inv_mass;
+    // d |F| sgn(v) as d |F| with the sign of v, masked to +0 where v is +-0: the very value of
+    // the product with sgn(v) in {-1, 0, 1} (d |F| >= 0), in a few bit operations. No branch:
+    // particles that never touched keep v = 0 among those that move. GCC turned the product's
+    // (v > 0) - (v < 0) into about seventeen instructions per component.
+    const std::uint64_t keep = 0 - static_cast<std::uint64_t>(v != 0.0);  // all ones, or none
+    const double push = std::bit_cast<double>(std::bit_cast<std::uint64_t>(std::copysign(d * std::fabs(f), v)) & keep);
+    return (f - push) * inv_mass;
   }
 };
 

@@ -11,10 +11,13 @@
 // second order in dt, and halving dt divides the error by 4.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <utility>
 
+#include "dem/damping.hpp"
 #include "dem/observables.hpp"
 #include "dem/system.hpp"
 #include "helpers.hpp"
@@ -224,6 +227,27 @@ TEST(EnergyDissipation, LocalDampingLeavesFreeParticleUntouched) {
   EXPECT_EQ(sys.state().velocity[0].x, 0.3);
   EXPECT_EQ(sys.state().velocity[0].y, -0.2);
   EXPECT_EQ(sys.state().velocity[0].z, 0.05);
+}
+
+TEST(EnergyDissipation, LocalDampingIsTheProductWithTheSignOfVBitForBit) {
+  // The policy computes d |F| sgn(v) with the sign of v and a mask, not a product with
+  // sgn(v) in {-1, 0, 1}; the results must be the same bits, zeros' signs included, so that runs
+  // stay those of the product form.
+  const LocalDamping damping{0.7};
+  const double values[] = {0.0, -0.0, 5e-324, -5e-324, 2.2e-308, 1e-12, -1e-12, 0.3, -0.3, 7.5, -7.5, 1e300, -1e300};
+  const double inv_masses[] = {1.0, 3.7e4, 2.5e-3};
+  std::size_t compared = 0;
+  for (double f : values)
+    for (double v : values)
+      for (double im : inv_masses) {
+        const double sgn = v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
+        const double expected = (f - 0.7 * std::fabs(f) * sgn) * im;
+        const double got = damping.acceleration(f, v, im);
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(got), std::bit_cast<std::uint64_t>(expected))
+            << "f " << f << ", v " << v << ", 1/m " << im << ": " << got << " against " << expected;
+        ++compared;
+      }
+  EXPECT_EQ(compared, 13u * 13u * 3u);
 }
 
 }  // namespace
