@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "double2.hpp"
 #include "errors.hpp"
 #include "vec3.hpp"
 
@@ -42,6 +43,15 @@ class PeriodicBox {
     p.z = wrap1(p.z, l_.z);
     return p;
   }
+
+#if defined(VEM_HAVE_DOUBLE2)
+  // wrap1 lane by lane, x's lanes against the edges in l's: the same comparisons and the same
+  // one subtraction or addition, so the same bits (the update's flat loop, integrator.hpp).
+  static Double2 wrap_lanes(Double2 x, Double2 l) {
+    const Double2 once = select(_mm_cmpge_pd(x.v, l.v), x - l, select(_mm_cmplt_pd(x.v, _mm_setzero_pd()), x + l, x));
+    return select(_mm_cmpge_pd(once.v, l.v), Double2(0.0), once);
+  }
+#endif
 
   // Maps any finite position into the box (unwrapped coordinates from other codes, edited states).
   Vec3 wrap_any(Vec3 p) const {

@@ -9,27 +9,28 @@
 //   ViscousDamping: F/m - (2 zeta / t0) v              c = 2 zeta m / t0, mass-proportional
 // The viscous term is explicit (uses v(n-1/2)), not semi-implicit. LIGGGHTS equivalent of the
 // viscous policy: fix viscous with gamma scaled per type as 2 zeta m_type / t0.
-#include <bit>
-#include <cmath>
-#include <cstdint>
+// Each acceleration is a template over the number type: a double, or two lanes of the update's
+// flat loop (double2.hpp). One formula for both, so both give the same bits.
+#include "double2.hpp"
 
 namespace vem::dem {
 
 struct NoDamping {
   static constexpr const char* kName = "none";
-  double acceleration(double f, double /*v*/, double inv_mass) const { return f * inv_mass; }
+  template <class Real>
+  Real acceleration(Real f, Real /*v*/, Real inv_mass) const { return f * inv_mass; }
 };
 
 struct LocalDamping {
   static constexpr const char* kName = "local";
   double d = 0.7;  // dimensionless
-  double acceleration(double f, double v, double inv_mass) const {
+  template <class Real>
+  Real acceleration(Real f, Real v, Real inv_mass) const {
     // d |F| sgn(v) as d |F| with the sign of v, masked to +0 where v is +-0: the very value of
     // the product with sgn(v) in {-1, 0, 1} (d |F| >= 0), in a few bit operations. No branch:
     // particles that never touched keep v = 0 among those that move. GCC turned the product's
     // (v > 0) - (v < 0) into about seventeen instructions per component.
-    const std::uint64_t keep = 0 - static_cast<std::uint64_t>(v != 0.0);  // all ones, or none
-    const double push = std::bit_cast<double>(std::bit_cast<std::uint64_t>(std::copysign(d * std::fabs(f), v)) & keep);
+    const Real push = zero_where_zero(with_sign_of(Real(d) * magnitude(f), v), v);
     return (f - push) * inv_mass;
   }
 };
@@ -37,8 +38,9 @@ struct LocalDamping {
 struct ViscousDamping {
   static constexpr const char* kName = "viscous";
   double rate = 0.0;  // 1/s, 2 zeta / t0
-  double acceleration(double f, double v, double inv_mass) const {
-    return f * inv_mass - rate * v;
+  template <class Real>
+  Real acceleration(Real f, Real v, Real inv_mass) const {
+    return f * inv_mass - Real(rate) * v;
   }
 };
 

@@ -38,15 +38,64 @@ struct StepSums {
 
 namespace detail {
 
+#if defined(VEM_HAVE_DOUBLE2)
+// The translational update of particles [begin, begin + 2 pairs), two at a time. A Vec3 array
+// read as flat doubles holds particles i and i + 1 in three registers, (x_i, y_i), (z_i, x_i+1)
+// and (y_i+1, z_i+1); every formula acts on each component alike, so it runs on the three
+// registers with 1/m and the box's edges arranged to match. The kinetic energy's and the
+// speed's sums over components are formed per particle in the scalar order, and added to the
+// running sums particle by particle: the same bits as the scalar loop below.
+template <class Damping>
+void integrate_pairs(const Damping& damping, const double dt, const PeriodicBox& box, const double* __restrict inv_mass,
+                     const double* __restrict force, double* __restrict velocity, double* __restrict position,
+                     std::size_t begin, std::size_t pairs, double& twice_ke, double& speed_squared) {
+  const Vec3 l = box.edges();
+  const Double2 edge[3] = {Double2(l.x, l.y), Double2(l.z, l.x), Double2(l.y, l.z)};
+  const Double2 step(dt), half(0.5);
+  __m128d fastest = _mm_setzero_pd();
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const std::size_t i = begin + 2 * p;
+    const Double2 im_pair = Double2::load(inv_mass + i);  // (1/m_i, 1/m_i+1)
+    const Double2 im[3] = {Double2(_mm_unpacklo_pd(im_pair.v, im_pair.v)), im_pair,
+                           Double2(_mm_unpackhi_pd(im_pair.v, im_pair.v))};
+    Double2 mid_sq[3], new_sq[3];
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t at = 3 * i + 2 * static_cast<std::size_t>(k);
+      const Double2 v = Double2::load(velocity + at);
+      const Double2 n = v + step * damping.acceleration(Double2::load(force + at), v, im[k]);
+      const Double2 m = (v + n) * half;
+      mid_sq[k] = m * m;
+      new_sq[k] = n * n;
+      n.store(velocity + at);
+      PeriodicBox::wrap_lanes(Double2::load(position + at) + n * step, edge[k]).store(position + at);
+    }
+    // Per particle, (x^2 + y^2) + z^2: lanes (i, i + 1).
+    auto per_particle = [](const Double2 (&q)[3]) {
+      const Double2 xy = Double2(_mm_shuffle_pd(q[0].v, q[1].v, 0b10)) + Double2(_mm_shuffle_pd(q[0].v, q[2].v, 0b01));
+      return xy + Double2(_mm_shuffle_pd(q[1].v, q[2].v, 0b10));
+    };
+    const Double2 ke = per_particle(mid_sq) / im_pair;
+    twice_ke += ke.lane0();
+    twice_ke += ke.lane1();
+    // max(x, running) keeps the running value where x is NaN, as std::max(running, x) does.
+    fastest = _mm_max_pd(per_particle(new_sq).v, fastest);
+  }
+  const Double2 f(fastest);
+  speed_squared = std::max(speed_squared, std::max(f.lane0(), f.lane1()));
+}
+#endif
+
 // One block of the update. Rotation is a template argument, so the translational loop carries
 // no test and keeps its sums in registers. Copies of dt, the box and the damping, and
 // unaliased pointers: a store to a velocity or a position (doubles) could otherwise alias any of
 // them, and the compiler reloaded each for every particle. Scalars are read member by member
 // (a Vec3 copied whole went through the stack). The arithmetic, and its order, is that of the
-// formulas above: the bits do not change.
+// formulas above: the bits do not change. Without rotation, pairs of particles go through
+// integrate_pairs (where SSE2 is there) and an odd one through the scalar loop.
 template <bool kRotation, class Damping>
 StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damping& damping_in, const double dt,
                          std::size_t begin, std::size_t end) {
+  static_assert(sizeof(Vec3) == 3 * sizeof(double), "the flat loop reads Vec3 arrays as doubles");
   const PeriodicBox box = box_in;
   const Damping damping = damping_in;
   const double* __restrict inv_mass = s.inv_mass.data();
@@ -55,6 +104,15 @@ StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damp
   Vec3* __restrict position = s.position.data();
   double twice_ke = 0.0;
   double speed_squared = 0.0;
+#if defined(VEM_HAVE_DOUBLE2)
+  if constexpr (!kRotation) {
+    const std::size_t pairs = (end - begin) / 2;
+    integrate_pairs(damping, dt, box, inv_mass, reinterpret_cast<const double*>(force),
+                    reinterpret_cast<double*>(velocity), reinterpret_cast<double*>(position), begin, pairs, twice_ke,
+                    speed_squared);
+    begin += 2 * pairs;
+  }
+#endif
   for (std::size_t i = begin; i < end; ++i) {
     const double im = inv_mass[i];
     const double vx = velocity[i].x, vy = velocity[i].y, vz = velocity[i].z;

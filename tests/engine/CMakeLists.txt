@@ -14,6 +14,7 @@ add_executable(engine_tests
   test_spatial_order.cpp
   test_subnormals.cpp
   test_parallel.cpp
+  test_integrator.cpp
 )
 target_link_libraries(engine_tests PRIVATE vem_dem GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
