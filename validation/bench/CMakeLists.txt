@@ -1,9 +1,11 @@
 # validation/bench: benchmark states and timing helpers for `vem bench`.
 add_library(vem_bench STATIC
   bench_state.cpp
+  core_round_trip.cpp
 )
 target_include_directories(vem_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(vem_bench PUBLIC vem_protocol)
+find_package(Threads REQUIRED)
+target_link_libraries(vem_bench PUBLIC vem_protocol Threads::Threads)
 
 # Microbenchmarks of the engine's kernels (Google Benchmark; run by hand, never in the tests).
 find_package(benchmark QUIET)

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "bench_state.hpp"
+#include "core_round_trip.hpp"
 #include "deck.hpp"
 #include "deterministic.hpp"
 #include "runner.hpp"
@@ -47,6 +48,7 @@ struct Sample {
   double measurements_per_1000 = 0;  // displacement measurements of the rebuild rule (engine only)
   double bytes_per_particle = 0;
   double contacts_per_particle = 0;
+  std::vector<double> round_trip_ns;  // per repetition, measured just before it (more than one thread)
 };
 
 double median(std::vector<double> v) {
@@ -74,20 +76,22 @@ int run(const BenchArgs& a, const std::string& command_line) {
   std::vector<Sample> samples;
   for (const auto& [name, st] : states)
     for (const auto& [dname, d] : dampings)
-      for (int threads : a.threads) samples.push_back({name, dname, threads, "engine", {}, 0, 0, 0});
+      for (int threads : a.threads) samples.push_back({name, dname, threads, "engine", {}, 0, 0, 0, 0, {}});
   std::vector<int> ranks;
   for (int r : a.ranks)
     if (r > 0) ranks.push_back(r);
   const bool with_liggghts = !ranks.empty() && !vem::liggghts::find_liggghts().empty();
   if (with_liggghts)
     for (const auto& [name, st] : states)
-      for (int r : ranks) samples.push_back({name, "viscous", r, "LIGGGHTS", {}, 0, 0, 0});
+      for (int r : ranks) samples.push_back({name, "viscous", r, "LIGGGHTS", {}, 0, 0, 0, 0, {}});
   else
     std::cerr << "LIGGGHTS not timed (not on PATH, or --ranks 0)\n";
   const std::string lig_dir = "runs/bench-liggghts";
 
   for (int rep = 0; rep < a.reps; ++rep)
     for (auto& smp : samples) {
+      // Two-thread speed follows how far apart the host put the two hardware threads; measure it.
+      if (smp.threads > 1) smp.round_trip_ns.push_back(vem::bench::cache_line_round_trip_ns());
       if (smp.code == "LIGGGHTS") {
         // The same state, viscous damping, the same dt, skin and rebuild rule; time stepping only.
         vem::dem::System sys(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), states.at(smp.state));
@@ -145,19 +149,37 @@ int run(const BenchArgs& a, const std::string& command_line) {
                     : std::string())
      << ", Phi_S 0.4, the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
      << scene.skin << " r_S; " << a.steps << " timed steps after 200 warm-up steps, " << a.reps
-     << " repetitions interleaved\n\n"
-     << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | listed pairs / particle | rebuilds / 1000 steps | displacement measurements / 1000 steps | bytes / particle |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << " repetitions interleaved\n"
+     << "- core round trip: the time a cache line takes from one thread to the other and back, measured "
+        "just before each repetition on more than one thread or rank (median, min - max); the host moves "
+        "the two hardware threads, and two-thread speeds move with it (engine-reps.csv has every "
+        "repetition)\n\n"
+     << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | listed pairs / particle | rebuilds / 1000 steps | displacement measurements / 1000 steps | bytes / particle | core round trip, ns |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::ostringstream csv;
   csv << "code,state,damping,threads,median,min,max,listed_pairs_per_particle,rebuilds_per_1000,measurements_per_1000,bytes_per_particle\n";
-  char line[256];
+  std::ostringstream reps_csv;
+  reps_csv << "code,state,damping,threads,rep,rate,round_trip_ns\n";
+  char line[320];
   for (const auto& s : samples) {
     const double med = median(s.rate) / 1e6, lo = *std::min_element(s.rate.begin(), s.rate.end()) / 1e6,
                  hi = *std::max_element(s.rate.begin(), s.rate.end()) / 1e6;
-    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f | %.0f |\n",
+    char trip[64] = "-";
+    if (!s.round_trip_ns.empty())
+      std::snprintf(trip, sizeof trip, "%.0f (%.0f - %.0f)", median(s.round_trip_ns),
+                    *std::min_element(s.round_trip_ns.begin(), s.round_trip_ns.end()),
+                    *std::max_element(s.round_trip_ns.begin(), s.round_trip_ns.end()));
+    std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %.2f | %.2f | %.2f | %.1f | %.1f | %.1f | %.0f | %s |\n",
                   s.code.c_str(), s.state.c_str(), s.damping.c_str(), s.threads, med, lo, hi, s.contacts_per_particle,
-                  s.rebuilds_per_1000, s.measurements_per_1000, s.bytes_per_particle);
+                  s.rebuilds_per_1000, s.measurements_per_1000, s.bytes_per_particle, trip);
     md << line;
+    for (std::size_t r = 0; r < s.rate.size(); ++r) {
+      std::snprintf(line, sizeof line, "%s,%s,%s,%d,%zu,%.4g,", s.code.c_str(), s.state.c_str(), s.damping.c_str(),
+                    s.threads, r + 1, s.rate[r]);
+      reps_csv << line;
+      if (r < s.round_trip_ns.size()) reps_csv << std::lround(s.round_trip_ns[r]);
+      reps_csv << "\n";
+    }
     std::snprintf(line, sizeof line, "%s,%s,%s,%d,%.4g,%.4g,%.4g,%.3g,%.3g,%.4g,%.4g\n", s.code.c_str(), s.state.c_str(),
                   s.damping.c_str(), s.threads, med * 1e6, lo * 1e6, hi * 1e6, s.contacts_per_particle,
                   s.rebuilds_per_1000, s.measurements_per_1000, s.bytes_per_particle);
@@ -167,7 +189,8 @@ int run(const BenchArgs& a, const std::string& command_line) {
   std::filesystem::create_directories(a.out);
   std::ofstream(a.out + "/engine.md") << md.str();
   std::ofstream(a.out + "/engine.csv") << csv.str();
-  std::cerr << "written " << a.out << "/engine.md and engine.csv\n";
+  std::ofstream(a.out + "/engine-reps.csv") << reps_csv.str();
+  std::cerr << "written " << a.out << "/engine.md, engine.csv and engine-reps.csv\n";
   return 0;
 }
 
