@@ -126,7 +126,9 @@ void expect_same_bits(std::size_t n, const Damping& damping) {
     }
   EXPECT_EQ(differ, 0u) << Damping::kName << ", N " << n << ": components whose bits differ";
   EXPECT_EQ(wrapped, 3 * n) << "every component inside [0, l)";
-  if (n > kReductionBlock) EXPECT_GT(at_rest, 0u) << "the fixture must hold components at rest under a force";
+  if (n > kReductionBlock) {
+    EXPECT_GT(at_rest, 0u) << "the fixture must hold components at rest under a force";
+  }
 }
 
 TEST(Integrator, TwoAtATimeGivesTheFormulasBitsForEveryDampingAndEveryTail) {
