@@ -185,6 +185,30 @@ int run(const BenchArgs& a, const std::string& command_line) {
                   s.rebuilds_per_1000, s.measurements_per_1000, s.bytes_per_particle);
     csv << line;
   }
+  // Each repetition on more than one thread or rank against the one-thread (one-rank) median of
+  // the same code, state and damping, beside the round trip measured just before it: the
+  // placement of the two hardware threads is what moves these ratios (docs/performance.md).
+  std::ostringstream by_rep;
+  for (const auto& s : samples) {
+    if (s.threads < 2) continue;
+    const auto one = std::find_if(samples.begin(), samples.end(), [&](const Sample& o) {
+      return o.threads == 1 && o.code == s.code && o.state == s.state && o.damping == s.damping;
+    });
+    if (one == samples.end()) continue;
+    const double base = median(one->rate);
+    for (std::size_t r = 0; r < s.rate.size() && r < s.round_trip_ns.size(); ++r) {
+      std::snprintf(line, sizeof line, "| %s | %s | %s | %d | %zu | %.0f | %.2f | %.2fx |\n", s.code.c_str(),
+                    s.state.c_str(), s.damping.c_str(), s.threads, r + 1, s.round_trip_ns[r], s.rate[r] / 1e6,
+                    s.rate[r] / base);
+      by_rep << line;
+    }
+  }
+  if (!by_rep.str().empty())
+    md << "\nEvery repetition on more than one thread or rank, against the median on one of the same code, state "
+          "and damping:\n\n"
+       << "| code | state | damping | threads / ranks | repetition | core round trip, ns | M particle-steps/s | "
+          "against one |\n|---|---|---|---|---|---|---|---|\n"
+       << by_rep.str();
   std::cout << md.str();
   std::filesystem::create_directories(a.out);
   std::ofstream(a.out + "/engine.md") << md.str();
