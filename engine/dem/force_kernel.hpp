@@ -64,12 +64,15 @@ inline void row_block_forces(StepContext& ctx, std::size_t block, std::size_t ro
   const std::size_t species_count = ctx.pairs.species_count();
   const double* k_table = ctx.pairs.k_n_row(0);
   Vec3* force = s.force.data();
+  // A copy: the buffer's and the scales' double stores could otherwise alias the box's edges,
+  // and the compiler reloaded them for every entry.
+  const PeriodicBox box = ctx.box;
   ContactBuffer buf;
   const std::size_t i_begin = block * rows, i_end = std::min(s.size(), (block + 1) * rows);
   for (std::size_t i = i_begin; i < i_end; ++i) force[i] = Vec3{};
   for (std::uint32_t k = offsets[i_begin]; k < offsets[i_end]; ++k) {
     const std::uint32_t i = owners[k], j = indices[k];
-    const Vec3 d = ctx.box.min_image(position[i] - position[j]);
+    const Vec3 d = box.min_image(position[i] - position[j]);
     const double r2 = dot(d, d);
     const double reach = radius[i] + radius[j];
     const std::size_t c = buf.count;
@@ -122,10 +125,11 @@ inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_
   const std::uint32_t* owners = ctx.neighbors.owners().data();
   const std::uint32_t* partners = ctx.neighbors.partner_entries().data();
   parallel_for_blocks(blocks, [&](std::size_t b) {  // flat over the block's partner entries, j ascending
+    const PeriodicBox box = ctx.box;  // a copy, as in pass 1: the force stores could alias it
     const std::size_t j_begin = b * kRows, j_end = std::min(n, (b + 1) * kRows);
     for (std::uint32_t m = first[j_begin]; m < first[j_end]; ++m) {
       const std::uint32_t k = partners[m], j = indices[k];
-      force[j] -= ctx.box.min_image(position[owners[k]] - position[j]) * scale[k];
+      force[j] -= box.min_image(position[owners[k]] - position[j]) * scale[k];
     }
   }, cost_of(ctx.neighbors.partner_offsets()), min_blocks, runs);
 }
