@@ -4,12 +4,15 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <thread>
 #include <vector>
 
 namespace vem::bench {
 
 double cache_line_round_trip_ns(int batches, int per_batch) {
+  if (std::thread::hardware_concurrency() < 2 || batches < 1 || per_batch < 1)
+    return std::numeric_limits<double>::quiet_NaN();
   // Odd values are this thread's serve, even ones the partner's return. Each on its own line.
   alignas(64) std::atomic<std::uint64_t> turn{0};
   alignas(64) std::atomic<bool> stop{false};

@@ -7,7 +7,8 @@
 namespace vem::bench {
 
 // Median over `batches` of the mean round trip in a batch of `per_batch` round trips, between
-// this thread and one it starts for the purpose (ns).
+// this thread and one it starts for the purpose (ns). NaN on a machine with one hardware thread,
+// where the partner could only run when this thread is descheduled (milliseconds per trip).
 double cache_line_round_trip_ns(int batches = 9, int per_batch = 2000);
 
 }  // namespace vem::bench

@@ -91,7 +91,10 @@ int run(const BenchArgs& a, const std::string& command_line) {
   for (int rep = 0; rep < a.reps; ++rep)
     for (auto& smp : samples) {
       // Two-thread speed follows how far apart the host put the two hardware threads; measure it.
-      if (smp.threads > 1) smp.round_trip_ns.push_back(vem::bench::cache_line_round_trip_ns());
+      if (smp.threads > 1) {
+        const double trip = vem::bench::cache_line_round_trip_ns();  // NaN with one hardware thread
+        if (std::isfinite(trip)) smp.round_trip_ns.push_back(trip);
+      }
       if (smp.code == "LIGGGHTS") {
         // The same state, viscous damping, the same dt, skin and rebuild rule; time stepping only.
         vem::dem::System sys(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), states.at(smp.state));
