@@ -15,6 +15,7 @@ add_executable(engine_tests
   test_subnormals.cpp
   test_parallel.cpp
   test_integrator.cpp
+  test_force_kernel.cpp
 )
 target_link_libraries(engine_tests PRIVATE vem_dem GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,143 @@
+// The frictionless force passes against their formulas, written out here one entry at a time:
+//   row i:      F_i = +0 + sum over the contacts of row i, in list order, of d (k (reach - r) / r),
+//   half lists: then F_j -= d s for every entry of another row that holds j, owners ascending,
+// with d = minimum image of x_i - x_j, r = |d|, reach = r_i + r_j, s = 0 for entries not in
+// contact (r >= reach, or r = 0). The engine evaluates two entries at a time where SSE2 is there
+// (force_kernel.hpp); it must give these very bits, for full and half lists, odd entry counts
+// per block, coincident particles and pairs across every face of the box.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "dem/force_kernel.hpp"
+#include "dem/neighbor_list.hpp"
+#include "dem/rng.hpp"
+#include "dem/species.hpp"
+#include "dem/step_context.hpp"
+
+namespace vem::dem {
+namespace {
+
+struct Packing {
+  PeriodicBox box{Vec3{9.0, 7.5, 11.0}};  // m
+  PairTable pairs{std::vector<Species>{{"S", 1000.0, 1e3, 0.0, 0.0}, {"V", 100.0, 37.0, 0.0, 0.0}}};
+  ParticleState state;
+
+  // n spheres at a volume fraction near 0.5 (random overlaps of a few per cent, several contacts
+  // per particle), radii spread around 1 and 0.5 m, listed species by species.
+  explicit Packing(std::size_t n) {
+    state.resize(n, false);
+    Random rng(11);
+    const std::size_t n_s = n * 2 / 3;
+    const double volume = box.volume();
+    const double r_s = std::cbrt(0.5 * volume / (4.18879 * (n_s + 0.125 * static_cast<double>(n - n_s))));
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool big = i < n_s;
+      state.species[i] = big ? 0 : 1;
+      state.radius[i] = (big ? r_s : 0.5 * r_s) * (0.8 + 0.2 * rng.uniform());
+      state.position[i] = {rng.uniform() * box.edges().x, rng.uniform() * box.edges().y, rng.uniform() * box.edges().z};
+    }
+    // Coincident particles (r = 0: no force, and no NaN from 0 / 0) and one on a corner.
+    state.position[1] = state.position[0];
+    state.position[n_s + 1] = state.position[n_s];
+    state.position[2] = {0.0, 0.0, 0.0};
+  }
+};
+
+std::vector<Vec3> reference_forces(const Packing& p, const NeighborList& list, std::vector<double>& scale) {
+  const ParticleState& s = p.state;
+  std::vector<Vec3> f(s.size());
+  scale.assign(list.entries(), 0.0);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    Vec3 sum{};
+    for (std::uint32_t k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k) {
+      const std::uint32_t j = list.indices()[k];
+      const Vec3 d = p.box.min_image(s.position[i] - s.position[j]);
+      const double r2 = dot(d, d), reach = s.radius[i] + s.radius[j];
+      if (!(r2 < reach * reach) || r2 == 0.0) continue;
+      const double r = std::sqrt(r2);
+      scale[k] = p.pairs.k_n(s.species[i], s.species[j]) * (reach - r) / r;
+      sum += d * scale[k];
+    }
+    f[i] = sum;
+  }
+  if (list.kind() == ListKind::half)
+    for (std::size_t j = 0; j < s.size(); ++j)
+      for (std::uint32_t k : list.partners(j))
+        f[j] -= p.box.min_image(s.position[list.owners()[k]] - s.position[j]) * scale[k];
+  return f;
+}
+
+bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
+
+// Returns the number of blocks of 64 rows with an odd number of entries (a vector loop's tail).
+std::size_t expect_formula_bits(std::size_t n, ListKind kind) {
+  Packing p(n);
+  NeighborList list(0.1, kind);
+  list.build(p.state, p.box);
+  std::vector<double> expected_scale;
+  const std::vector<Vec3> expected = reference_forces(p, list, expected_scale);
+  std::vector<double> scale;
+  StepContext ctx{p.state, p.box, p.pairs, list, 1e-3};
+  compute_forces(ctx, NoShear{}, scale);
+
+  std::size_t contacts = 0, odd_blocks = 0, wrapped = 0;
+  for (std::size_t k = 0; k < list.entries(); ++k) contacts += expected_scale[k] != 0.0;
+  for (std::size_t b = 0; b * 64 < n; ++b) odd_blocks += (list.offsets()[std::min(n, b * 64 + 64)] - list.offsets()[b * 64]) % 2;
+  for (std::size_t k = 0; k < list.entries(); ++k) {
+    const Vec3 d = p.state.position[list.owners()[k]] - p.state.position[list.indices()[k]];
+    wrapped += !(std::fabs(d.x) < 4.5 && std::fabs(d.y) < 3.75 && std::fabs(d.z) < 5.5);
+  }
+  // The packing exercises what it should: contacts and entries out of contact, and pairs across
+  // the box's faces.
+  EXPECT_GT(contacts, n);
+  EXPECT_LT(contacts, list.entries());
+  EXPECT_GT(wrapped, 0u);
+
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 &a = p.state.force[i], &b = expected[i];
+    const bool same = same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
+    if (!same && differ++ < 5)
+      ADD_FAILURE() << "particle " << i << ": (" << a.x << ", " << a.y << ", " << a.z << ") against ("
+                    << b.x << ", " << b.y << ", " << b.z << ")";
+    EXPECT_TRUE(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z)) << "particle " << i;
+  }
+  EXPECT_EQ(differ, 0u);
+  if (kind == ListKind::half) {
+    EXPECT_EQ(scale.size(), expected_scale.size());
+    std::size_t scales_differ = 0;
+    for (std::size_t k = 0; k < std::min(scale.size(), expected_scale.size()); ++k)
+      if (!same_bits(scale[k], expected_scale[k]) && scales_differ++ < 5)
+        ADD_FAILURE() << "entry " << k << ": " << scale[k] << " against " << expected_scale[k];
+    EXPECT_EQ(scales_differ, 0u);
+  }
+  // The coincident particles feel each other not at all, only their other contacts.
+  EXPECT_TRUE(std::isfinite(p.state.force[0].x) && std::isfinite(p.state.force[1].x));
+  return odd_blocks;
+}
+
+TEST(ForceKernel, HalfListGivesTheFormulasBits) {
+  std::size_t odd_blocks = 0;
+  for (std::size_t n : {300u, 2053u, 5121u}) {
+    SCOPED_TRACE(n);
+    odd_blocks += expect_formula_bits(n, ListKind::half);
+  }
+  EXPECT_GT(odd_blocks, 0u);
+}
+
+TEST(ForceKernel, FullListGivesTheFormulasBits) {
+  std::size_t odd_blocks = 0;
+  for (std::size_t n : {300u, 2053u}) {
+    SCOPED_TRACE(n);
+    odd_blocks += expect_formula_bits(n, ListKind::full);
+  }
+  EXPECT_GT(odd_blocks, 0u);
+}
+
+}  // namespace
+}  // namespace vem::dem
