@@ -17,6 +17,7 @@
 
 #include "bench_state.hpp"
 #include "core_round_trip.hpp"
+#include "thread_traffic.hpp"
 #include "deck.hpp"
 #include "deterministic.hpp"
 #include "runner.hpp"
@@ -212,6 +213,28 @@ int run(const BenchArgs& a, const std::string& command_line) {
        << "| code | state | damping | threads / ranks | repetition | core round trip, ns | M particle-steps/s | "
           "against one |\n|---|---|---|---|---|---|---|---|\n"
        << by_rep.str();
+  // The cache lines a step on several threads hands between the cores, on the model of
+  // thread_traffic.hpp, for each state as the timed runs list it (after one step).
+  std::ostringstream traffic;
+  for (int threads : a.threads) {
+    if (threads < 2) continue;
+    for (const auto& [name, st] : states) {
+      omp_set_num_threads(threads);
+      vem::dem::System sys(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), st);
+      sys.advance(1);
+      const vem::bench::ThreadTraffic t = vem::bench::thread_traffic(sys, threads);
+      std::snprintf(line, sizeof line, "| %s | %d | %zu | %zu | %zu | %zu | %zu | %zu | %zu |\n", name.c_str(), threads,
+                    t.particles, t.entries, t.entries_across, t.position_lines, t.force_lines, t.scale_lines, t.lines());
+      traffic << line;
+    }
+  }
+  if (!traffic.str().empty())
+    md << "\nCache lines one step hands between the cores, on the model of validation/bench/thread_traffic.hpp "
+          "(each pass's split of the particles replayed; a line moves when a thread reads a line the other wrote, "
+          "or writes one the other holds):\n\n"
+       << "| state | threads | particles | list entries | entries across the threads | position lines | force lines | "
+          "scale lines | lines per step |\n|---|---|---|---|---|---|---|---|---|\n"
+       << traffic.str();
   std::cout << md.str();
   std::filesystem::create_directories(a.out);
   std::ofstream(a.out + "/engine.md") << md.str();

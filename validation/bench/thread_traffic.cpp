@@ -1,0 +1,142 @@
+#include "thread_traffic.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "dem/parallel.hpp"
+
+namespace vem::bench {
+
+namespace {
+
+using vem::dem::NeighborList;
+
+// The thread each block of `block` particles gets from parallel_for_blocks with these costs and
+// runs, on `threads` threads (the engine's split, replayed).
+template <class CostBefore>
+std::vector<int> block_threads(std::size_t n, std::size_t block, CostBefore&& cost_before, const vem::dem::Segments& runs,
+                               long long min_parallel, int threads) {
+  const std::size_t blocks = (n + block - 1) / block;
+  std::vector<int> owner(blocks, 0);
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  vem::dem::parallel_for_blocks(blocks, [&](std::size_t b) { owner[b] = omp_get_thread_num(); }, cost_before,
+                                min_parallel, runs.in_blocks(block));
+  omp_set_num_threads(saved);
+  return owner;
+}
+
+// Per-line coherence state for two or more threads: the threads holding a valid copy (bits) and
+// whether the last access was a write by the one holder.
+class Lines {
+ public:
+  explicit Lines(std::size_t count) : valid_(count, 0) {}
+  void read(std::size_t line, int t) {
+    const std::uint32_t bit = 1u << t;
+    if (!(valid_[line] & bit)) {
+      if (valid_[line] != 0) ++moves_;  // another core holds it (written, or shared after a write)
+      valid_[line] |= bit;
+    }
+  }
+  void write(std::size_t line, int t) {
+    const std::uint32_t bit = 1u << t;
+    if (valid_[line] & ~bit) ++moves_;  // others hold it: it comes over, or theirs are invalidated
+    valid_[line] = bit;
+  }
+  std::size_t moves() const { return moves_; }
+  void reset_count() { moves_ = 0; }
+
+ private:
+  std::vector<std::uint32_t> valid_;
+  std::size_t moves_ = 0;
+};
+
+constexpr std::size_t kLine = 64;  // bytes
+
+}  // namespace
+
+ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
+  const NeighborList& list = sys.neighbors();
+  if (list.kind() != vem::dem::ListKind::half) throw std::invalid_argument("thread_traffic: needs a half list (frictionless)");
+  if (threads < 1 || threads > 32) throw std::invalid_argument("thread_traffic: threads must be 1 - 32");
+  const std::size_t n = sys.state().size();
+  if (list.particle_count() != n) throw std::invalid_argument("thread_traffic: the list was not built for these particles");
+  constexpr std::size_t kRows = 64;  // compute_forces' blocks
+  const long long force_min = vem::dem::kParallelMin / static_cast<long long>(kRows);
+  const long long update_min = n >= static_cast<std::size_t>(vem::dem::kParallelMin) ? 1 : static_cast<long long>(n) + 1;
+  // The costs compute_forces and blocked_reduce split by.
+  auto cost_of = [n](const std::vector<std::uint32_t>& first) {
+    return [&first, n](std::size_t b) {
+      const std::size_t i = std::min(n, b * kRows);
+      return static_cast<std::size_t>(first[i]) + i;
+    };
+  };
+  const std::vector<int> pass1 = block_threads(n, kRows, cost_of(list.offsets()), list.runs(), force_min, threads);
+  const std::vector<int> pass2 = block_threads(n, kRows, cost_of(list.partner_offsets()), list.runs(), force_min, threads);
+  const std::vector<int> update = block_threads(n, vem::dem::kReductionBlock, [](std::size_t b) { return b; }, list.runs(),
+                                                update_min, threads);
+  auto p1 = [&](std::size_t i) { return pass1[i / kRows]; };
+  auto p2 = [&](std::size_t j) { return pass2[j / kRows]; };
+  auto up = [&](std::size_t i) { return update[i / vem::dem::kReductionBlock]; };
+
+  const std::size_t vec3 = sizeof(vem::dem::Vec3);
+  Lines position((n * vec3 + kLine - 1) / kLine), force((n * vec3 + kLine - 1) / kLine),
+      scale((list.entries() * sizeof(double) + kLine - 1) / kLine);
+  // Every line a Vec3 element covers (24 bytes can straddle two).
+  auto each_line = [&](std::size_t i, auto&& f) {
+    for (std::size_t l = i * vec3 / kLine; l <= (i * vec3 + vec3 - 1) / kLine; ++l) f(l);
+  };
+  const auto& offsets = list.offsets();
+  const auto& indices = list.indices();
+  const auto& owners = list.owners();
+  const auto& first = list.partner_offsets();
+  const auto& partners = list.partner_entries();
+  for (int step = 0; step < 2; ++step) {
+    if (step == 1) {
+      position.reset_count();
+      force.reset_count();
+      scale.reset_count();
+    }
+    for (int t = 0; t < threads; ++t)  // update
+      for (std::size_t i = 0; i < n; ++i)
+        if (up(i) == t) {
+          each_line(i, [&](std::size_t l) { force.read(l, t); });
+          each_line(i, [&](std::size_t l) { position.write(l, t); });
+        }
+    for (int t = 0; t < threads; ++t)  // pass 1
+      for (std::size_t i = 0; i < n; ++i)
+        if (p1(i) == t) {
+          each_line(i, [&](std::size_t l) { force.write(l, t); });
+          for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+            each_line(i, [&](std::size_t l) { position.read(l, t); });
+            each_line(indices[k], [&](std::size_t l) { position.read(l, t); });
+            scale.write(k * sizeof(double) / kLine, t);
+          }
+        }
+    for (int t = 0; t < threads; ++t)  // pass 2
+      for (std::size_t j = 0; j < n; ++j)
+        if (p2(j) == t)
+          for (std::uint32_t m = first[j]; m < first[j + 1]; ++m) {
+            const std::uint32_t k = partners[m];
+            scale.read(k * sizeof(double) / kLine, t);
+            each_line(owners[k], [&](std::size_t l) { position.read(l, t); });
+            each_line(j, [&](std::size_t l) { position.read(l, t); });
+            each_line(j, [&](std::size_t l) { force.read(l, t); force.write(l, t); });
+          }
+  }
+  ThreadTraffic out;
+  out.threads = threads;
+  out.particles = n;
+  out.entries = list.entries();
+  for (std::size_t k = 0; k < list.entries(); ++k) out.entries_across += p1(owners[k]) != up(indices[k]);
+  out.position_lines = position.moves();
+  out.force_lines = force.moves();
+  out.scale_lines = scale.moves();
+  return out;
+}
+
+}  // namespace vem::bench
