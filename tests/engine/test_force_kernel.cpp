@@ -7,6 +7,8 @@
 // per block, coincident particles and pairs across every face of the box.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -128,6 +130,20 @@ TEST(ForceKernel, HalfListGivesTheFormulasBits) {
     odd_blocks += expect_formula_bits(n, ListKind::half);
   }
   EXPECT_GT(odd_blocks, 0u);
+}
+
+// On several threads each pass gives every thread its share of the blocks: the same bits at
+// every team size (5121 and 20000 particles are split; 2, 3 and 4 threads cut the species' runs
+// at different places).
+TEST(ForceKernel, HalfListGivesTheFormulasBitsOnEveryTeam) {
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3, 4})
+    for (std::size_t n : {5121u, 20000u}) {
+      SCOPED_TRACE(::testing::Message() << threads << " threads, " << n << " particles");
+      omp_set_num_threads(threads);
+      expect_formula_bits(n, ListKind::half);
+    }
+  omp_set_num_threads(saved);
 }
 
 TEST(ForceKernel, FullListGivesTheFormulasBits) {
