@@ -68,7 +68,8 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   constexpr std::size_t kRows = 64;  // compute_forces' blocks
   const long long force_min = vem::dem::kParallelMin / static_cast<long long>(kRows);
   const long long update_min = n >= static_cast<std::size_t>(vem::dem::kParallelMin) ? 1 : static_cast<long long>(n) + 1;
-  // The costs compute_forces and blocked_reduce split by.
+  // The costs compute_forces and blocked_reduce split by, written out as they are there: a change
+  // of those costs must be made here too, or the model replays another split.
   auto cost_of = [n](const std::vector<std::uint32_t>& first) {
     return [&first, n](std::size_t b) {
       const std::size_t i = std::min(n, b * kRows);
