@@ -222,6 +222,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
       omp_set_num_threads(threads);
       vem::dem::System sys(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), st);
       sys.advance(1);
+      if (sys.neighbors().kind() != vem::dem::ListKind::half) continue;  // the model is the half list's
       const vem::bench::ThreadTraffic t = vem::bench::thread_traffic(sys, threads);
       std::snprintf(line, sizeof line, "| %s | %d | %zu | %zu | %zu | %zu | %zu | %zu | %zu |\n", name.c_str(), threads,
                     t.particles, t.entries, t.entries_across, t.position_lines, t.force_lines, t.scale_lines, t.lines());
