@@ -30,8 +30,8 @@ std::vector<int> block_threads(std::size_t n, std::size_t block, CostBefore&& co
   return owner;
 }
 
-// Per-line coherence state for two or more threads: the threads holding a valid copy (bits) and
-// whether the last access was a write by the one holder.
+// Per-line coherence state for up to 32 threads: the threads holding a valid copy (bits). A
+// write leaves the writer the only holder.
 class Lines {
  public:
   explicit Lines(std::size_t count) : valid_(count, 0) {}
