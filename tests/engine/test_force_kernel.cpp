@@ -87,18 +87,21 @@ std::size_t expect_formula_bits(std::size_t n, ListKind kind) {
   StepContext ctx{p.state, p.box, p.pairs, list, 1e-3};
   compute_forces(ctx, NoShear{}, scale);
 
-  std::size_t contacts = 0, odd_blocks = 0, wrapped = 0;
+  std::size_t contacts = 0, odd_blocks = 0, wrapped = 0, coincident = 0;
   for (std::size_t k = 0; k < list.entries(); ++k) contacts += expected_scale[k] != 0.0;
   for (std::size_t b = 0; b * 64 < n; ++b) odd_blocks += (list.offsets()[std::min(n, b * 64 + 64)] - list.offsets()[b * 64]) % 2;
+  const Vec3& l = p.box.edges();
   for (std::size_t k = 0; k < list.entries(); ++k) {
     const Vec3 d = p.state.position[list.owners()[k]] - p.state.position[list.indices()[k]];
-    wrapped += !(std::fabs(d.x) < 4.5 && std::fabs(d.y) < 3.75 && std::fabs(d.z) < 5.5);
+    coincident += d.x == 0.0 && d.y == 0.0 && d.z == 0.0;
+    wrapped += !(std::fabs(d.x) < l.x / 2 && std::fabs(d.y) < l.y / 2 && std::fabs(d.z) < l.z / 2);
   }
-  // The packing exercises what it should: contacts and entries out of contact, and pairs across
-  // the box's faces.
+  // The packing exercises what it should: contacts and entries out of contact, pairs across the
+  // box's faces, and the coincident pairs (r = 0) in the list.
   EXPECT_GT(contacts, n);
   EXPECT_LT(contacts, list.entries());
   EXPECT_GT(wrapped, 0u);
+  EXPECT_EQ(coincident, kind == ListKind::full ? 4u : 2u);  // the two coincident pairs are listed
 
   std::size_t differ = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -107,6 +110,8 @@ std::size_t expect_formula_bits(std::size_t n, ListKind kind) {
     if (!same && differ++ < 5)
       ADD_FAILURE() << "particle " << i << ": (" << a.x << ", " << a.y << ", " << a.z << ") against ("
                     << b.x << ", " << b.y << ", " << b.z << ")";
+    // Finite everywhere, the coincident particles (0, 1; n_s, n_s + 1) included: the reference
+    // gives their pair no force, and the bits above say the engine does the same.
     EXPECT_TRUE(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z)) << "particle " << i;
   }
   EXPECT_EQ(differ, 0u);
@@ -118,8 +123,6 @@ std::size_t expect_formula_bits(std::size_t n, ListKind kind) {
         ADD_FAILURE() << "entry " << k << ": " << scale[k] << " against " << expected_scale[k];
     EXPECT_EQ(scales_differ, 0u);
   }
-  // The coincident particles feel each other not at all, only their other contacts.
-  EXPECT_TRUE(std::isfinite(p.state.force[0].x) && std::isfinite(p.state.force[1].x));
   return odd_blocks;
 }
 
