@@ -308,31 +308,67 @@ std::size_t NeighborList::memory_bytes() const {
 }
 
 bool NeighborList::needs_rebuild(const ParticleState& state, const PeriodicBox& box) const {
-  return displacement(state, box).worst >= skin_ / 2;
+  return displacement(state, box).pair >= skin_;
 }
+
+namespace {
+
+// The two largest of a stream of values (NaNs skipped, as std::max skips them).
+struct TopTwo {
+  double first = -std::numeric_limits<double>::infinity();
+  double second = -std::numeric_limits<double>::infinity();
+  void add(double w) {
+    if (!(w > second)) return;
+    if (w > first) {
+      second = first;
+      first = w;
+    } else {
+      second = w;
+    }
+  }
+};
+
+}  // namespace
 
 NeighborList::Displacement NeighborList::displacement(const ParticleState& state, const PeriodicBox& box) const {
   ++checks_;
   const std::size_t n = state.size();
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  if (packed_count_ != n || offsets_.size() != n + 1) return {kInf, kInf, kInf};
-  double worst = 0.0, moved = 0.0, grown = -kInf;
+  if (packed_count_ != n || offsets_.size() != n + 1) return {kInf, kInf, kInf, kInf};
+  TopTwo top;
+  double moved = 0.0, grown = -kInf;
   // Slot by slot of the packed copy (cell order): its float positions are the reference.
-  for (const Grid& g : grids_) {
-    const Grid::Entry* packed = g.packed.data();
-    const double r_max = g.r_max;
-    const long long count = static_cast<long long>(g.count);
-#pragma omp parallel for schedule(static) reduction(max : worst, moved, grown) if (count >= kParallelMin)
-    for (long long k = 0; k < count; ++k) {
-      const Grid::Entry& e = packed[k];
-      const double d = norm(box.min_image(state.position[e.index] - Vec3{e.x, e.y, e.z}));
-      const double grew = state.radius[e.index] - r_max;
-      worst = std::max(worst, d + grew);
-      moved = std::max(moved, d);
-      grown = std::max(grown, grew);
+  const int threads = n >= static_cast<std::size_t>(kParallelMin) ? thread_count() : 1;
+#pragma omp parallel num_threads(threads)
+  {
+    TopTwo mine;
+    double my_moved = 0.0, my_grown = -kInf;
+    for (const Grid& g : grids_) {
+      const Grid::Entry* packed = g.packed.data();
+      const double r_max = g.r_max;
+      const long long count = static_cast<long long>(g.count);
+#pragma omp for schedule(static) nowait
+      for (long long k = 0; k < count; ++k) {
+        const Grid::Entry& e = packed[k];
+        const double d = norm(box.min_image(state.position[e.index] - Vec3{e.x, e.y, e.z}));
+        const double grew = state.radius[e.index] - r_max;
+        mine.add(d + grew);
+        my_moved = std::max(my_moved, d);
+        my_grown = std::max(my_grown, grew);
+      }
+    }
+#pragma omp critical(vem_displacement)
+    {
+      top.add(mine.first);
+      top.add(mine.second);
+      moved = std::max(moved, my_moved);
+      grown = std::max(grown, my_grown);
     }
   }
-  return {worst, moved, grown};
+  // One particle has no partner but its own images, which the list never holds: the old rule.
+  const double worst = std::max(top.first, 0.0);
+  const double pair = n >= 2 ? top.first + top.second : 2 * worst;
+  return {worst, pair, moved, grown};
 }
 
 }  // namespace vem::dem

@@ -12,9 +12,11 @@
 // The scan reads a float copy of each position (x0, the reference) and takes every particle of
 // species b as large as the largest, R_b (the paper's species are monodisperse: then this is
 // every particle's radius). Pair (i, j) is listed when |x0_i - x0_j| < R_a + R_b + skin, and
-// may be up to margin() beyond (rounding). The list stays valid while
-//   max_i (|x_i - x0_i| + (r_i - R_a)) < skin / 2:
-// growth counts like displacement. The reference costs no memory of its own: it is the grids'
+// may be up to margin() beyond (rounding). A pair not listed can touch only once
+//   w_i + w_j >= skin,  w_i = |x_i - x0_i| + (r_i - R_a),
+// so the list stays valid while the two largest w_i sum to less than the skin (growth counts
+// like displacement). The usual rule, max_i w_i < skin / 2, is the same bound taken as if the
+// fastest particle had a twin: it rebuilds whenever this one does, and earlier. The reference costs no memory of its own: it is the grids'
 // packed copy, which the rule reads back.
 //
 // Radius ratios from 1:200 (voids start at 0.005 r_S) to 3:1 are handled without cells of the
@@ -50,14 +52,16 @@ class NeighborList {
 
   void build(const ParticleState& state, const PeriodicBox& box);
 
-  // True when some particle moved plus grew by skin/2 or more since the last build (or never built).
+  // True when two particles together moved plus grew by skin or more since the last build (or
+  // never built): only then can a pair the list does not hold touch.
   bool needs_rebuild(const ParticleState& state, const PeriodicBox& box) const;
-  // The rebuild rule's measure since the last build (m): `worst` is max_i (|x_i - x0_i| +
-  // (r_i - R_a)), which needs_rebuild compares with skin / 2; `moved` is max_i |x_i - x0_i| and
-  // `grown` max_i (r_i - R_a), with x0 the float reference and R_a the largest radius of i's
-  // species at the build. All infinite when the list was not built for these particles.
+  // The rebuild rule's measure since the last build (m), with w_i = |x_i - x0_i| + (r_i - R_a):
+  // `pair` is the sum of the two largest w_i, which needs_rebuild compares with the skin;
+  // `worst` is max_i w_i (at least 0); `moved` is max_i |x_i - x0_i| and `grown` max_i (r_i - R_a),
+  // with x0 the float reference and R_a the largest radius of i's species at the build. All
+  // infinite when the list was not built for these particles.
   struct Displacement {
-    double worst, moved, grown;
+    double worst, pair, moved, grown;
   };
   Displacement displacement(const ParticleState& state, const PeriodicBox& box) const;
   std::size_t displacement_checks() const { return checks_; }  // calls of displacement()

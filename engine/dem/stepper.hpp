@@ -1,6 +1,6 @@
 #pragma once
 // The step pipeline, in one place:
-//   1. rebuild the neighbour list when stale (moved + grown >= skin/2), carrying shear springs over;
+//   1. rebuild the neighbour list when stale (two particles moved + grew >= skin), carrying shear springs over;
 //   2. contact forces F(n) at x(n) (force_kernel.hpp);
 //   3. leapfrog update to v(n+1/2), x(n+1) (integrator.hpp), kinetic energy at n;
 //   4. blow-up check: kinetic energy finite and below its bound.

@@ -118,7 +118,7 @@ TEST(Determinism, SpeciesInBlocksOneVersusTwoThreads) {
 // every step. Both must rebuild at the same steps: same builds, same bits.
 TEST(Determinism, BoundedRebuildRuleRebuildsWhereTheMeasuredRuleDoes) {
   // advance(1) measures the displacements at every step (the first step of an advance always
-  // does); one advance(300) measures them only when its bound on them reaches skin / 2. The
+  // does); one advance(300) measures them only when its bound on them reaches the rule. The
   // rebuilds, and so the bits, must be the same.
   const std::vector<Species> sp = {{"a", 1000.0, 1e5, 0.0, 0.0}, {"b", 1500.0, 6e4, 0.0, 0.0}};
   const EngineConfig cfg = make_config(sp, PeriodicBox::cube(22.0), 0.1, DampingKind::none, 0, 0.4);
@@ -137,7 +137,7 @@ TEST(Determinism, BoundedRebuildRuleRebuildsWhereTheMeasuredRuleDoes) {
 TEST(Determinism, BoundedRebuildRuleMeasuresWithoutRebuildingWhereParticlesOnlyVibrate) {
   // A compressed FCC crystal with small random velocities and no damping: every particle vibrates
   // about its site with an amplitude far below skin / 2, so the list is never rebuilt, while the
-  // path the bound sums grows without end. The bound must then reach skin / 2, measure, find no
+  // path the bound sums grows without end. The bound must then reach the skin, measure, find no
   // rebuild due, and start again from the measured displacements.
   const std::vector<Species> sp = {{"a", 1000.0, 1e5, 0.0, 0.0}, {"b", 1500.0, 6e4, 0.0, 0.0}};
   const EngineConfig cfg = make_config(sp, PeriodicBox::cube(12.0), 0.1, DampingKind::none, 0, 0.4);

@@ -178,7 +178,7 @@ class ListKinds : public ::testing::TestWithParam<ListKind> {};
 TEST_P(ListKinds, ListsEveryPairWithinCutoffAtBuild) {
   // Directly on NeighborList: after build, (i, j) is listed if |d| < r_i + r_j + skin and not if
   // |d| >= r_i + r_j + skin + margin (the float copy's rounding bound), and needs_rebuild trips
-  // exactly when displacement plus growth reaches skin / 2.
+  // exactly when the two largest displacements plus growths reach the skin.
   const PeriodicBox box = PeriodicBox::cube(10.0);
   Random rng(99);
   ParticleState st = test::random_scene(rng, box, {{0, 0.4, 200}, {1, 0.05, 300}, {2, 1.2, 4}}, 0.0, 0.0);
@@ -210,11 +210,20 @@ TEST_P(ListKinds, ListsEveryPairWithinCutoffAtBuild) {
   EXPECT_LE(list.entries(), per_pair * near_pairs);
   EXPECT_GT(inside_pairs, 100u);
   expect_well_formed(list);
-  // Displacement just under skin/2 keeps the list; displacement + growth reaching it does not.
+  // One particle alone may move almost the whole skin: no other moved to meet it (the rest are
+  // within the float rounding, under margin, of their reference).
   ParticleState moved = st;
-  moved.position[3] = box.wrap(moved.position[3] + Vec3{0.0, 0.0749, 0.0});
+  moved.position[3] = box.wrap(moved.position[3] + Vec3{0.0, 0.1499, 0.0});
   EXPECT_FALSE(list.needs_rebuild(moved, box));
-  moved.radius[3] += 0.0002;
+  moved.position[3] = box.wrap(st.position[3] + Vec3{0.0, 0.1501, 0.0});
+  EXPECT_TRUE(list.needs_rebuild(moved, box));
+  // Two particles just under half the skin each keep the list; growth taking their sum past it
+  // does not.
+  moved = st;
+  moved.position[3] = box.wrap(moved.position[3] + Vec3{0.0, 0.0749, 0.0});
+  moved.position[7] = box.wrap(moved.position[7] + Vec3{-0.0749, 0.0, 0.0});
+  EXPECT_FALSE(list.needs_rebuild(moved, box));
+  moved.radius[3] += 0.0004;
   EXPECT_TRUE(list.needs_rebuild(moved, box));
   // Across the boundary the displacement is measured by minimum image.
   ParticleState across = st;
@@ -222,6 +231,48 @@ TEST_P(ListKinds, ListsEveryPairWithinCutoffAtBuild) {
   list.build(across, box);
   across.position[0] = {0.05, 5, 5};  // moved 0.06 through the face
   EXPECT_FALSE(list.needs_rebuild(across, box));
+}
+
+TEST_P(ListKinds, TwoParticlesHeadOnTripTheRuleJustBeforeTheyTouch) {
+  // Two spheres of radius 0.5 on the x axis, 2e-5 beyond the listing cut (1 + skin, widened by
+  // margin ~ 5e-6): not listed. Each moves toward the other by s, so they touch once 2 s passes
+  // skin + 2e-5. The rule (the two largest displacements sum to the skin) must trip before that,
+  // and no sooner than the sum reaches the skin; one particle alone may cover almost the whole
+  // skin, since the other is still where the list saw it. Once next to a face, once across it.
+  const PeriodicBox box = PeriodicBox::cube(10.0);
+  const double skin = 0.15, gap = 2e-5;
+  for (const double x0 : {3.0, 9.6}) {
+    ParticleState st;
+    st.resize(2, false);
+    st.position = {{x0, 5.0, 5.0}, box.wrap(Vec3{x0 + 1.0 + skin + gap, 5.0, 5.0})};
+    st.radius = {0.5, 0.5};
+    NeighborList list(skin, GetParam());
+    list.build(st, box);
+    ASSERT_LT(2 * list.margin(), gap);
+    EXPECT_EQ(list.entries(), 0u) << x0;
+    auto approach = [&](double s0, double s1) {
+      ParticleState m = st;
+      m.position[0] = box.wrap(st.position[0] + Vec3{s0, 0.0, 0.0});
+      m.position[1] = box.wrap(st.position[1] - Vec3{s1, 0.0, 0.0});
+      return m;
+    };
+    auto touching = [&](const ParticleState& m) {
+      return norm(box.min_image(m.position[0] - m.position[1])) < m.radius[0] + m.radius[1];
+    };
+    const ParticleState apart = approach(0.0749, 0.0749), met = approach(0.0751, 0.0751);
+    EXPECT_FALSE(touching(apart));
+    EXPECT_FALSE(list.needs_rebuild(apart, box)) << x0;
+    EXPECT_TRUE(touching(met));
+    EXPECT_TRUE(list.needs_rebuild(met, box)) << x0;
+    // The rule measures the sum, not the larger of the two twice.
+    const ParticleState alone = approach(0.1499, 0.0), both = approach(0.1, 0.0501);
+    EXPECT_FALSE(touching(alone));
+    EXPECT_FALSE(list.needs_rebuild(alone, box)) << x0;
+    EXPECT_TRUE(list.needs_rebuild(both, box)) << x0;
+    const NeighborList::Displacement d = list.displacement(both, box);
+    EXPECT_NEAR(d.worst, 0.1, 1e-6);
+    EXPECT_NEAR(d.pair, 0.1501, 1e-6);
+  }
 }
 
 TEST_P(ListKinds, BuildInsideAnotherParallelRegionScansEveryRow) {
@@ -258,7 +309,8 @@ TEST_P(ListKinds, MeasuresFromTheFloatCopyAndListsBySpeciesLargestRadius) {
   // The rule's reference is the scan's float copy of the positions, and each particle is listed
   // as large as the largest of its species, R_a. Right after a build the measure is the float
   // rounding (within margin) and no particle has grown; a particle smaller than R_a may move up to
-  // skin/2 + R_a - r_i before the rule trips, and no contact is missed while it does.
+  // skin + R_a - r_i (less the others' rounding) before the rule trips, and no contact is missed
+  // while it does.
   const PeriodicBox box = PeriodicBox::cube(10.0);
   Random rng(17);
   // Species 0 holds two radii; species 1 one.
@@ -271,6 +323,7 @@ TEST_P(ListKinds, MeasuresFromTheFloatCopyAndListsBySpeciesLargestRadius) {
   EXPECT_LE(at_build.moved, list.margin());
   EXPECT_EQ(at_build.grown, 0.0);  // the largest of each species
   EXPECT_LE(at_build.worst, list.margin());
+  EXPECT_LE(at_build.pair, 2 * list.margin());
   auto largest = [&](std::uint32_t i) { return st.species[i] == 0 ? 0.4 : 0.05; };
   std::size_t small_pairs = 0;
   for (std::uint32_t i = 0; i < st.size(); ++i)
@@ -287,10 +340,10 @@ TEST_P(ListKinds, MeasuresFromTheFloatCopyAndListsBySpeciesLargestRadius) {
     }
   EXPECT_GT(small_pairs, 10u);  // pairs listed only because R_a exceeds r_i
   expect_well_formed(list);
-  // Particle 200 has r = 0.2 in species 0 (R = 0.4): it may move 0.075 + 0.2 less the rounding.
+  // Particle 200 has r = 0.2 in species 0 (R = 0.4): it may move 0.15 + 0.2 less the rounding.
   ASSERT_EQ(st.radius[200], 0.2);
   ParticleState moved = st;
-  moved.position[200] = box.wrap(moved.position[200] + Vec3{0.27, 0.0, 0.0});
+  moved.position[200] = box.wrap(moved.position[200] + Vec3{0.345, 0.0, 0.0});
   EXPECT_FALSE(list.needs_rebuild(moved, box));
   for (std::uint32_t j = 0; j < moved.size(); ++j) {
     if (j == 200) continue;
@@ -300,13 +353,13 @@ TEST_P(ListKinds, MeasuresFromTheFloatCopyAndListsBySpeciesLargestRadius) {
       EXPECT_TRUE(listed(list, 200, j)) << "contact 200-" << j << " missed";
     }
   }
-  moved.position[200] = box.wrap(st.position[200] + Vec3{0.28, 0.0, 0.0});
+  moved.position[200] = box.wrap(st.position[200] + Vec3{0.355, 0.0, 0.0});
   EXPECT_TRUE(list.needs_rebuild(moved, box));
   // Growing past R_a counts like displacement.
   ParticleState grown = st;
-  grown.radius[0] = 0.4 + 0.076;
+  grown.radius[0] = 0.4 + 0.151;
   EXPECT_TRUE(list.needs_rebuild(grown, box));
-  grown.radius[0] = 0.4 + 0.074;
+  grown.radius[0] = 0.4 + 0.149;
   EXPECT_FALSE(list.needs_rebuild(grown, box));
 }
 
