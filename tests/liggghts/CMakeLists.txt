@@ -7,6 +7,7 @@ add_executable(liggghts_tests
   test_same_state.cpp
   test_statistical.cpp
   test_failures.cpp
+  test_log.cpp
 )
 target_link_libraries(liggghts_tests PRIVATE vem_liggghts GTest::gtest_main)
 target_compile_definitions(liggghts_tests PRIVATE VEM_BINARY="$<TARGET_FILE:vem>"

@@ -57,6 +57,9 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// Steps run before the timed ones, in both codes, from the same prepared state.
+constexpr std::size_t kWarmUp = 200;
+
 int run(const BenchArgs& a, const std::string& command_line) {
   const auto small = vem::bench::bench_scene({a.structural, a.voids, 0.4, 1, a.skin});
   std::cerr << "preparing states (N_S " << a.structural << ", N_V " << a.voids << ") ...\n";
@@ -108,11 +111,22 @@ int run(const BenchArgs& a, const std::string& command_line) {
             << "# vem bench: LIGGGHTS on the engine's state, viscous damping, no output while timed\n"
             << vem::liggghts::deck_header("state.data", sys.pairs(), sys.config().skin)
             << "timestep        " << vem::liggghts::g17(sys.dt()) << "\n"
-            << vem::liggghts::deck_viscous(gamma) << "run             " << a.steps << "\nprint           \"VEM BENCH COMPLETE\"\n";
+            << vem::liggghts::deck_viscous(gamma) << "run             " << kWarmUp << "\nrun             " << a.steps
+            << "\nprint           \"VEM BENCH COMPLETE\"\n";
         const auto out = vem::liggghts::run_liggghts({lig_dir, "in.bench", smp.threads, "VEM BENCH COMPLETE"});
-        // LIGGGHTS' own "Loop time" (set-up and neighbour build before the run excluded).
-        const double per_step = out.loop_time / static_cast<double>(out.steps);
-        smp.rate.push_back(static_cast<double>(sys.state().size()) / per_step);
+        if (out.runs.size() != 2 || out.runs.back().steps != a.steps)
+          throw std::runtime_error("vem bench: " + out.log + " does not show a warm-up run and a timed run of " +
+                                   std::to_string(a.steps) + " steps");
+        // The timed run: LIGGGHTS' own "Loop time" (its set-up and neighbour build excluded) and
+        // statistics: builds, pairs (a half list), its estimate of its arrays summed over the
+        // ranks. Its deck checks the displacements at every step.
+        const vem::liggghts::RunStats& timed = out.runs.back();
+        const double n = static_cast<double>(sys.state().size());
+        smp.rate.push_back(n * static_cast<double>(timed.steps) / timed.loop_time);
+        smp.rebuilds_per_1000 = 1000.0 * static_cast<double>(timed.neighbor_builds) / static_cast<double>(timed.steps);
+        smp.measurements_per_1000 = 1000.0;
+        smp.contacts_per_particle = timed.neighbors_per_atom;
+        smp.bytes_per_particle = timed.memory_mbytes_per_rank * 1048576.0 * smp.threads / n;
         std::cerr << "rep " << rep + 1 << "/" << a.reps << " " << smp.state << " LIGGGHTS " << smp.threads
                   << " rank(s): " << smp.rate.back() / 1e6 << " M particle-steps/s\n";
         continue;
@@ -121,7 +135,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
       vem::dem::System sys(vem::bench::bench_config(scene, smp.damping == "local" ? vem::dem::DampingKind::local
                                                                                   : vem::dem::DampingKind::viscous),
                            states.at(smp.state));
-      sys.advance(200);  // warm-up: list built, caches warm
+      sys.advance(kWarmUp);  // warm-up: list built, caches warm
       const std::size_t builds0 = sys.neighbors().builds(), checks0 = sys.neighbors().displacement_checks();
       const auto t0 = std::chrono::steady_clock::now();
       sys.advance(a.steps);
@@ -152,12 +166,16 @@ int run(const BenchArgs& a, const std::string& command_line) {
                           std::to_string(a.tile) + ")"
                     : std::string())
      << ", Phi_S 0.4, the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
-     << scene.skin << " r_S; " << a.steps << " timed steps after 200 warm-up steps, " << a.reps
+     << scene.skin << " r_S; " << a.steps << " timed steps after " << kWarmUp << " warm-up steps (both codes), " << a.reps
      << " repetitions interleaved\n"
      << "- core round trip: the time a cache line takes from one thread to the other and back, measured "
         "just before each repetition on more than one thread or rank (median, min - max); the host moves "
         "the two hardware threads, and two-thread speeds move with it (engine-reps.csv has every "
-        "repetition)\n\n"
+        "repetition)\n"
+     << "- LIGGGHTS' columns are from its log: `Neighbor list builds` of the timed run, `Ave neighs/atom` "
+        "(its half list; with `newton off` a pair across a face or a rank boundary is held on both sides), and `Memory usage per processor` times the ranks (its estimate of its arrays; the "
+        "engine's is the heap its arrays hold); its deck (`neigh_modify delay 0 every 1 check yes`) "
+        "measures the displacements at every step\n\n"
      << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | listed pairs / particle | rebuilds / 1000 steps | displacement measurements / 1000 steps | bytes / particle | core round trip, ns |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::ostringstream csv;

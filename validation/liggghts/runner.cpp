@@ -115,12 +115,41 @@ RunOutcome run_liggghts(const RunRequest& r) {
       << tail(dir / "log.liggghts", 6);
     throw LiggghtsError(m.str());
   }
-  for (const auto& line : read_lines(dir / "log.liggghts")) {
+  const RunOutcome summary = summarize_log(read_lines(dir / "log.liggghts"));
+  out.loop_time = summary.loop_time;
+  out.steps = summary.steps;
+  out.runs = summary.runs;
+  return out;
+}
+
+RunOutcome summarize_log(const std::vector<std::string>& lines) {
+  RunOutcome out;
+  // The value after `key` on a line that starts with it, or nothing.
+  auto after = [](const std::string& line, const std::string& key) -> std::optional<double> {
+    if (line.rfind(key, 0) != 0) return std::nullopt;
+    std::istringstream ls(line.substr(key.size()));
+    double v = 0;
+    if (ls >> v) return v;
+    return std::nullopt;
+  };
+  bool timed = false;  // the open block has its loop time
+  auto block = [&]() -> RunStats& {
+    if (out.runs.empty()) out.runs.emplace_back();
+    return out.runs.back();
+  };
+  for (const auto& line : lines) {
+    if (const auto v = after(line, "Memory usage per processor =")) {
+      out.runs.emplace_back().memory_mbytes_per_rank = *v;
+      timed = false;
+    }
+    if (const auto v = after(line, "Neighbor list builds =")) block().neighbor_builds = static_cast<std::uint64_t>(*v);
+    if (const auto v = after(line, "Dangerous builds =")) block().dangerous_builds = static_cast<std::uint64_t>(*v);
+    if (const auto v = after(line, "Ave neighs/atom =")) block().neighbors_per_atom = *v;
     // "Loop time of 2.1e-05 on 1 procs for 5 steps with 3 atoms"
     if (line.rfind("Loop time of ", 0) != 0) continue;
     std::istringstream ls(line.substr(13));
     double t = 0;
-    std::string on, procs_word, f, unit;
+    std::string on, procs_word;
     long procs = 0;
     std::uint64_t steps = 0;
     ls >> t >> on >> procs >> procs_word;
@@ -129,6 +158,10 @@ RunOutcome run_liggghts(const RunRequest& r) {
     std::string w;
     while (ls >> w && w != "for") {}
     if (ls >> steps) {
+      if (timed) out.runs.emplace_back();
+      block().loop_time = t;
+      block().steps = steps;
+      timed = true;
       out.loop_time += t;
       out.steps += steps;
     }

@@ -35,14 +35,30 @@ struct RunRequest {
   bool yield_when_idle = true;     // MPI: --mca mpi_yield_when_idle 1 (shared machines; off on dedicated nodes)
 };
 
+// One `run` command's end-of-run statistics, from the log.
+struct RunStats {
+  double loop_time = 0.0;              // s, its "Loop time of" (time stepping only)
+  std::uint64_t steps = 0;             // the steps of that line
+  std::uint64_t neighbor_builds = 0;   // "Neighbor list builds =" (the set-up's build not counted)
+  std::uint64_t dangerous_builds = 0;  // "Dangerous builds ="
+  double neighbors_per_atom = 0.0;     // "Ave neighs/atom =" (pairs held once: a half list)
+  double memory_mbytes_per_rank = 0.0; // "Memory usage per processor =" (MiB, its estimate of its arrays)
+};
+
 struct RunOutcome {
-  double wall_time = 0.0;   // s, the whole process (start-up included)
-  double loop_time = 0.0;   // s, the sum of LIGGGHTS' "Loop time of" lines (time stepping only)
-  std::uint64_t steps = 0;  // the sum of the steps of those lines
-  std::string log;          // path of log.liggghts
+  double wall_time = 0.0;      // s, the whole process (start-up included)
+  double loop_time = 0.0;      // s, the sum of the runs' loop times
+  std::uint64_t steps = 0;     // the sum of their steps
+  std::vector<RunStats> runs;  // each `run` of the deck, in order
+  std::string log;             // path of log.liggghts
 };
 
 RunOutcome run_liggghts(const RunRequest& request);
+
+// The timing and statistics lines of a LIGGGHTS log (every field of RunOutcome but wall_time and
+// log). A run's block opens at its "Memory usage per processor" line (printed at its set-up) or
+// at a second "Loop time of" line; lines it does not know are skipped.
+RunOutcome summarize_log(const std::vector<std::string>& lines);
 
 // A LIGGGHTS custom dump (one snapshot): the columns named in its ITEM: ATOMS line.
 struct Dump {
