@@ -89,19 +89,26 @@ inline void row_block_forces(StepContext& ctx, std::size_t block, std::size_t ro
 
 }  // namespace detail
 
+// How the frictionless passes split among threads (parallel_for_blocks): blocks of kForceRows
+// rows, threaded from kForceMinBlocks blocks on, each block's cost its entries plus a row's fixed
+// work counted as one entry (`first`: a row's or a partner's first entry, n + 1 of them). Public
+// so that a model of the split (vem bench's traffic table) replays this very split.
+inline constexpr std::size_t kForceRows = 64;
+inline constexpr long long kForceMinBlocks = kParallelMin / static_cast<long long>(kForceRows);
+inline auto force_cost_before(const std::vector<std::uint32_t>& first, std::size_t n) {
+  return [&first, n](std::size_t b) {
+    const std::size_t i = std::min(n, b * kForceRows);
+    return static_cast<std::size_t>(first[i]) + i;
+  };
+}
+
 // `pair_scale` is the half list's per-entry scratch (one double per entry), kept by the caller.
 inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_scale) {
-  constexpr std::size_t kRows = 64;
+  constexpr std::size_t kRows = kForceRows;
   const std::size_t n = ctx.state.size();
   const std::size_t blocks = (n + kRows - 1) / kRows;
-  const long long min_blocks = kParallelMin / static_cast<long long>(kRows);
-  // A block's cost: its entries, plus a row's fixed work counted as one entry.
-  auto cost_of = [n](const std::vector<std::uint32_t>& first) {
-    return [&first, n](std::size_t b) {
-      const std::size_t i = std::min(n, b * kRows);
-      return static_cast<std::size_t>(first[i]) + i;
-    };
-  };
+  const long long min_blocks = kForceMinBlocks;
+  auto cost_of = [n](const std::vector<std::uint32_t>& first) { return force_cost_before(first, n); };
   const auto rows_cost = cost_of(ctx.neighbors.offsets());
   // Every pass splits each species' run alike, so a thread's particles stay in its cache.
   const Segments runs = ctx.neighbors.runs().in_blocks(kRows);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "damping.hpp"
+#include "double2.hpp"
 #include "parallel.hpp"
 #include "step_context.hpp"
 

@@ -121,6 +121,14 @@ void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_befo
   parallel_for_blocks(blocks, body, cost_before, min_parallel, Segments::whole(blocks));
 }
 
+// blocked_reduce's split (parallel_for_blocks): blocks of kReductionBlock particles of equal
+// cost, threaded from kParallelMin particles on. Public so that a model of the split replays it.
+inline std::size_t reduction_cost_before(std::size_t b) { return b; }
+inline long long reduction_min_blocks(std::size_t n) {
+  const std::size_t blocks = (n + kReductionBlock - 1) / kReductionBlock;
+  return n >= static_cast<std::size_t>(kParallelMin) ? 1 : static_cast<long long>(blocks) + 1;
+}
+
 // Reduces block(begin, end) -> T over fixed blocks; T needs `T += T`. `partial` is scratch kept
 // by the caller so that a per-step reduction allocates nothing once warm.
 template <class T, class Block>
@@ -134,8 +142,7 @@ T blocked_reduce(std::size_t n, T zero, std::vector<T>& partial, const Segments&
     partial[b] = block(begin, end);
   };
   // Every block costs the same; each thread takes its share of every run (Segments).
-  const long long min_blocks = n >= static_cast<std::size_t>(kParallelMin) ? 1 : static_cast<long long>(blocks) + 1;
-  parallel_for_blocks(blocks, one, [](std::size_t b) { return b; }, min_blocks, runs.in_blocks(kReductionBlock));
+  parallel_for_blocks(blocks, one, reduction_cost_before, reduction_min_blocks(n), runs.in_blocks(kReductionBlock));
   T total = zero;
   for (const T& p : partial) total += p;
   return total;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "dem/force_kernel.hpp"
 #include "dem/parallel.hpp"
 
 namespace vem::bench {
@@ -65,21 +66,14 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   if (threads < 1 || threads > 32) throw std::invalid_argument("thread_traffic: threads must be 1 - 32");
   const std::size_t n = sys.state().size();
   if (list.particle_count() != n) throw std::invalid_argument("thread_traffic: the list was not built for these particles");
-  constexpr std::size_t kRows = 64;  // compute_forces' blocks
-  const long long force_min = vem::dem::kParallelMin / static_cast<long long>(kRows);
-  const long long update_min = n >= static_cast<std::size_t>(vem::dem::kParallelMin) ? 1 : static_cast<long long>(n) + 1;
-  // The costs compute_forces and blocked_reduce split by, written out as they are there: a change
-  // of those costs must be made here too, or the model replays another split.
-  auto cost_of = [n](const std::vector<std::uint32_t>& first) {
-    return [&first, n](std::size_t b) {
-      const std::size_t i = std::min(n, b * kRows);
-      return static_cast<std::size_t>(first[i]) + i;
-    };
-  };
+  // The engine's own split of each pass (force_kernel.hpp, parallel.hpp).
+  constexpr std::size_t kRows = vem::dem::kForceRows;
+  auto cost_of = [n](const std::vector<std::uint32_t>& first) { return vem::dem::force_cost_before(first, n); };
+  const long long force_min = vem::dem::kForceMinBlocks;
   const std::vector<int> pass1 = block_threads(n, kRows, cost_of(list.offsets()), list.runs(), force_min, threads);
   const std::vector<int> pass2 = block_threads(n, kRows, cost_of(list.partner_offsets()), list.runs(), force_min, threads);
-  const std::vector<int> update = block_threads(n, vem::dem::kReductionBlock, [](std::size_t b) { return b; }, list.runs(),
-                                                update_min, threads);
+  const std::vector<int> update = block_threads(n, vem::dem::kReductionBlock, vem::dem::reduction_cost_before, list.runs(),
+                                                vem::dem::reduction_min_blocks(n), threads);
   auto p1 = [&](std::size_t i) { return pass1[i / kRows]; };
   auto p2 = [&](std::size_t j) { return pass2[j / kRows]; };
   auto up = [&](std::size_t i) { return update[i / vem::dem::kReductionBlock]; };
