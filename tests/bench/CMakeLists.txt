@@ -1,5 +1,5 @@
 # Tests of validation/bench: the states the benchmarks time, and the traffic model.
-add_executable(bench_tests test_tile_state.cpp test_thread_traffic.cpp)
+add_executable(bench_tests test_tile_state.cpp test_thread_traffic.cpp test_phase_times.cpp)
 target_link_libraries(bench_tests PRIVATE vem_bench GTest::gtest_main)
 gtest_discover_tests(bench_tests DISCOVERY_TIMEOUT 60)
 

@@ -2,6 +2,7 @@
 add_library(vem_bench STATIC
   bench_state.cpp
   core_round_trip.cpp
+  phase_times.cpp
   thread_traffic.cpp
 )
 target_include_directories(vem_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -17,6 +17,7 @@
 
 #include "bench_state.hpp"
 #include "core_round_trip.hpp"
+#include "phase_times.hpp"
 #include "thread_traffic.hpp"
 #include "deck.hpp"
 #include "deterministic.hpp"
@@ -231,6 +232,34 @@ int run(const BenchArgs& a, const std::string& command_line) {
        << "| code | state | damping | threads / ranks | repetition | core round trip, ns | M particle-steps/s | "
           "against one |\n|---|---|---|---|---|---|---|---|\n"
        << by_rep.str();
+  // Each part of the step timed on its own on the same states (phase_times.hpp), weighted by how
+  // often the timed runs did it, beside the timed step.
+  std::ostringstream phases;
+  for (const auto& s : samples) {
+    if (s.code != "engine") continue;
+    omp_set_num_threads(s.threads);
+    vem::dem::System sys(vem::bench::bench_config(scene, s.damping == "local" ? vem::dem::DampingKind::local
+                                                                            : vem::dem::DampingKind::viscous),
+                         states.at(s.state));
+    sys.advance(1);
+    const vem::bench::PhaseTimes p = vem::bench::time_phases(sys, 20);
+    const double builds = s.rebuilds_per_1000 / 1000.0, measurements = s.measurements_per_1000 / 1000.0;
+    const double sum = p.step_ns(builds, measurements), timed = 1e9 / median(s.rate);
+    std::snprintf(line, sizeof line,
+                  "| %s | %s | %d | %.1f | %.1f | %.0f | %.4f | %.1f | %.2f | %.1f | %.0f %% | %.1f | %.2f |\n",
+                  s.state.c_str(), s.damping.c_str(), s.threads, p.forces_ns, p.update_ns, p.build_ns, builds,
+                  builds * p.build_ns, p.measure_ns, measurements * p.measure_ns,
+                  100.0 * builds * p.build_ns / sum, sum, sum / timed);
+    phases << line;
+  }
+  if (!phases.str().empty())
+    md << "\nWhere the step's time goes: each part timed on its own on the same state (validation/bench/phase_times.hpp; "
+          "the fastest of 20 calls, ns per particle), the build and the rule's measurement weighted by how often the "
+          "timed runs did them; the sum against the timed step (1 / the median above):\n\n"
+       << "| state | damping | threads | forces (both passes) | update | one build | builds / step | builds, per step | "
+          "one measurement | measurements, per step | build share | sum, ns per particle-step | sum / timed step |\n"
+          "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+       << phases.str();
   // The cache lines a step on several threads hands between the cores, on the model of
   // thread_traffic.hpp, for each state as the timed runs list it (after one step).
   std::ostringstream traffic;

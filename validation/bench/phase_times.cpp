@@ -1,0 +1,67 @@
+#include "phase_times.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "dem/force_kernel.hpp"
+#include "dem/integrator.hpp"
+
+namespace vem::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The fastest of `repeats` runs of f, in ns per particle.
+template <class F>
+double fastest_ns(int repeats, std::size_t particles, F&& f) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    f();
+    best = std::min(best, std::chrono::duration<double, std::nano>(Clock::now() - t0).count());
+  }
+  return best / static_cast<double>(particles);
+}
+
+template <class Damping>
+double update_ns(vem::dem::StepContext& ctx, const Damping& damping, int repeats) {
+  std::vector<vem::dem::StepSums> scratch;
+  double sink = 0.0;
+  const double ns = fastest_ns(repeats, ctx.state.size(), [&] { sink += integrate(ctx, damping, scratch).kinetic_energy; });
+  if (sink < 0.0) throw std::logic_error("time_phases: negative kinetic energy");  // keeps the sums live
+  return ns;
+}
+
+}  // namespace
+
+PhaseTimes time_phases(const vem::dem::System& sys, int repeats) {
+  using namespace vem::dem;
+  if (sys.frictional()) throw std::invalid_argument("time_phases: needs a frictionless system (half list)");
+  if (repeats < 1) throw std::invalid_argument("time_phases: repeats must be at least 1");
+  ParticleState st = sys.state();
+  NeighborList list(sys.config().skin, ListKind::half);
+  StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
+  const std::size_t n = st.size();
+  PhaseTimes t;
+  t.build_ns = fastest_ns(repeats, n, [&] { list.build(st, sys.box()); });
+  std::vector<double> pair_scale;
+  t.forces_ns = fastest_ns(repeats, n, [&] { compute_forces(ctx, NoShear{}, pair_scale); });
+  double worst = 0.0;
+  t.measure_ns = fastest_ns(repeats, n, [&] { worst = std::max(worst, list.displacement(st, sys.box()).worst); });
+  if (!(worst < std::numeric_limits<double>::infinity())) throw std::logic_error("time_phases: the list was not built");
+  // Last: the update moves the copy (by `repeats` steps of the forces above).
+  const DampingSpec& d = sys.config().damping;
+  switch (d.kind) {
+    case DampingKind::none: t.update_ns = update_ns(ctx, NoDamping{}, repeats); break;
+    case DampingKind::local: t.update_ns = update_ns(ctx, LocalDamping{d.coefficient}, repeats); break;
+    case DampingKind::viscous: t.update_ns = update_ns(ctx, ViscousDamping{2.0 * d.coefficient / d.t0}, repeats); break;
+    default: throw std::invalid_argument("time_phases: damping must be none, local or viscous");
+  }
+  return t;
+}
+
+}  // namespace vem::bench
