@@ -95,6 +95,32 @@ TEST(SameState, LocalDampingEmulationAgrees) {
   expect_agreement(DampingKind::local);
 }
 
+// `vem bench` times LIGGGHTS with `newton on` (each ghost pair once, its reaction sent back): the
+// same forces and trajectories as the engine's, to round-off, on 1 and 2 ranks, as `newton off`.
+TEST(SameState, NewtonOnGivesTheSameForcesAndTrajectories) {
+  REQUIRE_LIGGGHTS();
+  const auto s = crosscheck_scene();
+  const auto& all = cases().back();
+  ASSERT_EQ(all.name, "all");
+  for (int ranks : {1, 2}) {
+    if (ranks > 1 && find_mpirun().empty()) continue;
+    std::string deck;
+    const auto r = compare_same_state(s, all, damping(DampingKind::viscous), 50,
+                                      scratch("same_state_newton_on_" + std::to_string(ranks)), ranks,
+                                      [&](const std::string& d) {
+                                        edit(d + "/in.same_state", "newton          off", "newton          on");
+                                        deck = read_file(d + "/in.same_state");
+                                      });
+    EXPECT_NE(deck.find("newton          on\n"), std::string::npos);
+    EXPECT_LE(r.force_rel, kForceTolerance) << ranks << " rank(s)";
+    EXPECT_LE(r.force_rel_net, kForceTolerance) << ranks << " rank(s)";
+    EXPECT_LE(r.trajectory_rel, kTrajectoryTolerance) << ranks << " rank(s)";
+    EXPECT_GT(r.max_displacement, 0.01);
+    std::printf("  newton on, %d rank(s): force %.2e  net %.2e  trajectory %.2e\n", ranks, r.force_rel, r.force_rel_net,
+                r.trajectory_rel);
+  }
+}
+
 // The same comparison with a deliberately wrong LIGGGHTS deck or data file must fail loudly.
 TEST(SameState, WrongMappingsAreCaught) {
   REQUIRE_LIGGGHTS();

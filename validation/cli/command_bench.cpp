@@ -39,11 +39,12 @@ struct BenchArgs {
   std::vector<int> ranks = {1, 2};
   double skin = 0.0;  // LIGGGHTS; empty or no liggghts on PATH: engine only
   int tile = 1;       // the prepared states, k x k x k copies
+  std::vector<std::string> newton = {"on"};  // LIGGGHTS' newton pair settings to time
 };
 
 struct Sample {
   std::string state, damping;
-  int threads;  // engine threads, or LIGGGHTS ranks when code == "LIGGGHTS"
+  int threads;  // engine threads, or LIGGGHTS ranks when the code is LIGGGHTS
   std::string code = "engine";
   std::vector<double> rate;  // particle-steps per second
   double rebuilds_per_1000 = 0;
@@ -51,6 +52,7 @@ struct Sample {
   double bytes_per_particle = 0;
   double contacts_per_particle = 0;
   std::vector<double> round_trip_ns;  // per repetition, measured just before it (more than one thread)
+  bool newton_pair = true;            // LIGGGHTS: `newton on`
 };
 
 double median(std::vector<double> v) {
@@ -88,7 +90,12 @@ int run(const BenchArgs& a, const std::string& command_line) {
   const bool with_liggghts = !ranks.empty() && !vem::liggghts::find_liggghts().empty();
   if (with_liggghts)
     for (const auto& [name, st] : states)
-      for (int r : ranks) samples.push_back({name, "viscous", r, "LIGGGHTS", {}, 0, 0, 0, 0, {}});
+      for (const std::string& nw : a.newton)
+        for (int r : ranks) {
+          Sample smp{name, "viscous", r, nw == "on" ? "LIGGGHTS" : "LIGGGHTS (newton off)", {}, 0, 0, 0, 0, {}};
+          smp.newton_pair = nw == "on";
+          samples.push_back(smp);
+        }
   else
     std::cerr << "LIGGGHTS not timed (not on PATH, or --ranks 0)\n";
   const std::string lig_dir = "runs/bench-liggghts";
@@ -100,7 +107,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
         const double trip = vem::bench::cache_line_round_trip_ns();  // NaN with one hardware thread
         if (std::isfinite(trip)) smp.round_trip_ns.push_back(trip);
       }
-      if (smp.code == "LIGGGHTS") {
+      if (smp.code != "engine") {
         // The same state, viscous damping, the same dt, skin and rebuild rule; time stepping only.
         vem::dem::System sys(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), states.at(smp.state));
         std::filesystem::create_directories(lig_dir);
@@ -110,7 +117,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
           gamma[sys.state().species[i]] = 2.0 * 0.5 / scene.t0() / sys.state().inv_mass[i];
         std::ofstream(lig_dir + "/in.bench")
             << "# vem bench: LIGGGHTS on the engine's state, viscous damping, no output while timed\n"
-            << vem::liggghts::deck_header("state.data", sys.pairs(), sys.config().skin)
+            << vem::liggghts::deck_header("state.data", sys.pairs(), sys.config().skin, smp.newton_pair)
             << "timestep        " << vem::liggghts::g17(sys.dt()) << "\n"
             << vem::liggghts::deck_viscous(gamma) << "run             " << kWarmUp << "\nrun             " << a.steps
             << "\nprint           \"VEM BENCH COMPLETE\"\n";
@@ -174,7 +181,8 @@ int run(const BenchArgs& a, const std::string& command_line) {
         "the two hardware threads, and two-thread speeds move with it (engine-reps.csv has every "
         "repetition)\n"
      << "- LIGGGHTS' columns are from its log: `Neighbor list builds` of the timed run, `Ave neighs/atom` "
-        "(its half list; with `newton off` a pair across a face or a rank boundary is held on both sides), and `Memory usage per processor` times the ranks (its estimate of its arrays; the "
+        "(its half list; with `newton off` a pair across a face or a rank boundary is held on both sides; "
+        "LIGGGHTS is timed with `newton on` unless the row says otherwise), and `Memory usage per processor` times the ranks (its estimate of its arrays; the "
         "engine's is the heap its arrays hold); its deck (`neigh_modify delay 0 every 1 check yes`) "
         "measures the displacements at every step\n\n"
      << "| code | state | damping | threads / ranks | median M particle-steps/s | min | max | listed pairs / particle | rebuilds / 1000 steps | displacement measurements / 1000 steps | bytes / particle | core round trip, ns |\n"
@@ -308,6 +316,10 @@ Command register_bench(CLI::App& app, const std::string& command_line) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   sub->add_option("--ranks", args->ranks, "LIGGGHTS MPI ranks to time (0: engine only)")->delimiter(',');
+  sub->add_option("--newton", args->newton, "LIGGGHTS newton pair settings to time (on: its fastest here)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
   return {sub, [args, command_line] { return run(*args, command_line); }};
 }
 

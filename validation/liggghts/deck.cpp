@@ -177,7 +177,7 @@ Deck make_deck(const Scene& s, int max_cycles) {
   return d;
 }
 
-std::string deck_header(const std::string& data_file, const vem::dem::PairTable& p, double skin) {
+std::string deck_header(const std::string& data_file, const vem::dem::PairTable& p, double skin, bool newton_pair) {
   std::ostringstream o;
   auto pair4 = [&](const char* name, auto value) {
     o << "fix prop_" << name << " all property/global " << name << " peratomtypepair 2 " << g17(value(0, 0))
@@ -187,7 +187,7 @@ std::string deck_header(const std::string& data_file, const vem::dem::PairTable&
        "atom_style      granular\n"
        "atom_modify     map array\n"
        "boundary        p p p\n"
-       "newton          off\n"
+    << "newton          " << (newton_pair ? "on" : "off") << "\n"
        "communicate     single vel yes\n"
        "read_data       "
     << data_file << "\n"

@@ -92,8 +92,13 @@ std::string deck_input(const Deck& deck);
 
 // Shared pieces of every deck (also the deterministic decks of deterministic.hpp):
 // units, atom style, box from `data_file`, neighbour settings, the per-type-pair contact
-// properties and the pair style.
-std::string deck_header(const std::string& data_file, const vem::dem::PairTable& pairs, double skin);
+// properties and the pair style. `newton_pair`: each pair with a ghost atom computed once and its
+// reaction sent back (`newton on`, which LIGGGHTS runs with this no_history model), instead of on
+// both sides (`newton off`, the cross-check's setting). The same forces and trajectories to
+// round-off (SameState.NewtonOnGivesTheSameForcesAndTrajectories); `vem bench` times `on`, its
+// faster setting here.
+std::string deck_header(const std::string& data_file, const vem::dem::PairTable& pairs, double skin,
+                        bool newton_pair = false);
 // The damping fixes that do not change between stages (local damping emulation).
 std::string deck_static_damping(const DampingMap& damping);
 // fix viscous with per-type gamma (N s/m), reissued whenever masses change.
