@@ -316,7 +316,7 @@ Command register_bench(CLI::App& app, const std::string& command_line) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   sub->add_option("--ranks", args->ranks, "LIGGGHTS MPI ranks to time (0: engine only)")->delimiter(',');
-  sub->add_option("--newton", args->newton, "LIGGGHTS newton pair settings to time (on: its fastest here)")
+  sub->add_option("--newton", args->newton, "LIGGGHTS newton pair settings to time")
       ->delimiter(',')
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();

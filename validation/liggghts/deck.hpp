@@ -95,8 +95,8 @@ std::string deck_input(const Deck& deck);
 // properties and the pair style. `newton_pair`: each pair with a ghost atom computed once and its
 // reaction sent back (`newton on`, which LIGGGHTS runs with this no_history model), instead of on
 // both sides (`newton off`, the cross-check's setting). The same forces and trajectories to
-// round-off (SameState.NewtonOnGivesTheSameForcesAndTrajectories); `vem bench` times `on`, its
-// faster setting here.
+// round-off (SameState.NewtonOnGivesTheSameForcesAndTrajectories); `vem bench` times `on`
+// (results/bench/newton: no clear difference in speed).
 std::string deck_header(const std::string& data_file, const vem::dem::PairTable& pairs, double skin,
                         bool newton_pair = false);
 // The damping fixes that do not change between stages (local damping emulation).
