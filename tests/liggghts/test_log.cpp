@@ -33,19 +33,18 @@ TEST(LiggghtsLog, SplitsTheRunsAndSumsTheirTimes) {
   const RunOutcome o = summarize_log(kTwoRuns);
   EXPECT_DOUBLE_EQ(o.loop_time, 1.53105 + 0.5);
   EXPECT_EQ(o.steps, 2500u);
+  // loop time, steps, builds, dangerous builds, neighbours per atom, MiB per rank
+  const RunStats expected[2] = {{1.53105, 2000, 65, 0, 1.72633, 4.5613}, {0.5, 500, 7, 1, 1.8, 4.9}};
   ASSERT_EQ(o.runs.size(), 2u);
-  EXPECT_DOUBLE_EQ(o.runs[0].loop_time, 1.53105);
-  EXPECT_EQ(o.runs[0].steps, 2000u);
-  EXPECT_EQ(o.runs[0].neighbor_builds, 65u);
-  EXPECT_EQ(o.runs[0].dangerous_builds, 0u);
-  EXPECT_DOUBLE_EQ(o.runs[0].neighbors_per_atom, 1.72633);
-  EXPECT_DOUBLE_EQ(o.runs[0].memory_mbytes_per_rank, 4.5613);
-  EXPECT_DOUBLE_EQ(o.runs[1].loop_time, 0.5);
-  EXPECT_EQ(o.runs[1].steps, 500u);
-  EXPECT_EQ(o.runs[1].neighbor_builds, 7u);
-  EXPECT_EQ(o.runs[1].dangerous_builds, 1u);
-  EXPECT_DOUBLE_EQ(o.runs[1].neighbors_per_atom, 1.8);
-  EXPECT_DOUBLE_EQ(o.runs[1].memory_mbytes_per_rank, 4.9);
+  for (std::size_t r = 0; r < 2; ++r) {
+    const RunStats &got = o.runs[r], &want = expected[r];
+    EXPECT_DOUBLE_EQ(got.loop_time, want.loop_time) << "run " << r;
+    EXPECT_EQ(got.steps, want.steps) << "run " << r;
+    EXPECT_EQ(got.neighbor_builds, want.neighbor_builds) << "run " << r;
+    EXPECT_EQ(got.dangerous_builds, want.dangerous_builds) << "run " << r;
+    EXPECT_DOUBLE_EQ(got.neighbors_per_atom, want.neighbors_per_atom) << "run " << r;
+    EXPECT_DOUBLE_EQ(got.memory_mbytes_per_rank, want.memory_mbytes_per_rank) << "run " << r;
+  }
 }
 
 TEST(LiggghtsLog, ARunWithoutAMemoryLineStillOpensABlock) {
