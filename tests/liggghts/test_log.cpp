@@ -31,8 +31,8 @@ const std::vector<std::string> kTwoRuns = {
 
 TEST(LiggghtsLog, SplitsTheRunsAndSumsTheirTimes) {
   const RunOutcome o = summarize_log(kTwoRuns);
-  EXPECT_DOUBLE_EQ(o.loop_time, 1.53105 + 0.5);
-  EXPECT_EQ(o.steps, 2500u);
+  EXPECT_DOUBLE_EQ(o.loop_time(), 1.53105 + 0.5);
+  EXPECT_EQ(o.steps(), 2500u);
   // loop time, steps, builds, dangerous builds, neighbours per atom, MiB per rank
   const RunStats expected[2] = {{1.53105, 2000, 65, 0, 1.72633, 4.5613}, {0.5, 500, 7, 1, 1.8, 4.9}};
   ASSERT_EQ(o.runs.size(), 2u);
@@ -54,13 +54,13 @@ TEST(LiggghtsLog, ARunWithoutAMemoryLineStillOpensABlock) {
   EXPECT_EQ(o.runs[0].neighbor_builds, 2u);
   EXPECT_EQ(o.runs[1].steps, 20u);
   EXPECT_EQ(o.runs[1].neighbor_builds, 3u);
-  EXPECT_EQ(o.steps, 30u);
+  EXPECT_EQ(o.steps(), 30u);
 }
 
 TEST(LiggghtsLog, ALogWithoutStatisticsGivesZeros) {
   const RunOutcome o = summarize_log({"LIGGGHTS (Version LIGGGHTS-PUBLIC 3.8.0)", "ERROR: Lost atoms"});
-  EXPECT_EQ(o.steps, 0u);
-  EXPECT_EQ(o.loop_time, 0.0);
+  EXPECT_EQ(o.steps(), 0u);
+  EXPECT_EQ(o.loop_time(), 0.0);
   EXPECT_TRUE(o.runs.empty());
 }
 

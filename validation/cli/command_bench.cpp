@@ -60,6 +60,10 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+vem::dem::DampingKind damping_kind(const Sample& s) {
+  return s.damping == "local" ? vem::dem::DampingKind::local : vem::dem::DampingKind::viscous;
+}
+
 // Steps run before the timed ones, in both codes, from the same prepared state.
 constexpr std::size_t kWarmUp = 200;
 
@@ -108,7 +112,8 @@ int run(const BenchArgs& a, const std::string& command_line) {
         if (std::isfinite(trip)) smp.round_trip_ns.push_back(trip);
       }
       if (smp.code != "engine") {
-        // The same state, viscous damping, the same dt, skin and rebuild rule; time stepping only.
+        // The same state, viscous damping, the same dt and skin after the same warm-up; its own
+        // rebuild rule (check yes: one displacement past half the skin); time stepping only.
         vem::dem::System sys(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), states.at(smp.state));
         std::filesystem::create_directories(lig_dir);
         vem::liggghts::write_same_state_data(lig_dir + "/state.data", sys, sys.state().velocity, smp.state);
@@ -140,9 +145,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
         continue;
       }
       omp_set_num_threads(smp.threads);
-      vem::dem::System sys(vem::bench::bench_config(scene, smp.damping == "local" ? vem::dem::DampingKind::local
-                                                                                  : vem::dem::DampingKind::viscous),
-                           states.at(smp.state));
+      vem::dem::System sys(vem::bench::bench_config(scene, damping_kind(smp)), states.at(smp.state));
       sys.advance(kWarmUp);  // warm-up: list built, caches warm
       const std::size_t builds0 = sys.neighbors().builds(), checks0 = sys.neighbors().displacement_checks();
       const auto t0 = std::chrono::steady_clock::now();
@@ -246,9 +249,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
   for (const auto& s : samples) {
     if (s.code != "engine") continue;
     omp_set_num_threads(s.threads);
-    vem::dem::System sys(vem::bench::bench_config(scene, s.damping == "local" ? vem::dem::DampingKind::local
-                                                                            : vem::dem::DampingKind::viscous),
-                         states.at(s.state));
+    vem::dem::System sys(vem::bench::bench_config(scene, damping_kind(s)), states.at(s.state));
     sys.advance(1);
     const vem::bench::PhaseTimes p = vem::bench::time_phases(sys, 20);
     const double builds = s.rebuilds_per_1000 / 1000.0, measurements = s.measurements_per_1000 / 1000.0;

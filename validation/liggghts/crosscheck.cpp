@@ -167,13 +167,13 @@ SeedRun run_liggghts_scene(const Scene& scene, const std::string& dir, int ranks
   r.seed = scene.seed;
   r.curve = read_liggghts_curve(deck, dir);
   r.wall_time = out.wall_time;
-  r.loop_time = out.loop_time;
-  r.steps = out.steps;
+  r.loop_time = out.loop_time();
+  r.steps = out.steps();
   r.particles = deck.start.position.size();
   r.ranks = ranks;
   r.dir = dir;
-  if (out.steps != deck.total_steps())
-    throw LiggghtsError(dir + "/log.liggghts: LIGGGHTS reports " + std::to_string(out.steps) +
+  if (out.steps() != deck.total_steps())
+    throw LiggghtsError(dir + "/log.liggghts: LIGGGHTS reports " + std::to_string(out.steps()) +
                         " steps, the deck asks for " + std::to_string(deck.total_steps()));
   return r;
 }

@@ -115,11 +115,20 @@ RunOutcome run_liggghts(const RunRequest& r) {
       << tail(dir / "log.liggghts", 6);
     throw LiggghtsError(m.str());
   }
-  const RunOutcome summary = summarize_log(read_lines(dir / "log.liggghts"));
-  out.loop_time = summary.loop_time;
-  out.steps = summary.steps;
-  out.runs = summary.runs;
+  out.runs = summarize_log(read_lines(dir / "log.liggghts")).runs;
   return out;
+}
+
+double RunOutcome::loop_time() const {
+  double t = 0.0;
+  for (const RunStats& r : runs) t += r.loop_time;
+  return t;
+}
+
+std::uint64_t RunOutcome::steps() const {
+  std::uint64_t n = 0;
+  for (const RunStats& r : runs) n += r.steps;
+  return n;
 }
 
 RunOutcome summarize_log(const std::vector<std::string>& lines) {
@@ -162,8 +171,6 @@ RunOutcome summarize_log(const std::vector<std::string>& lines) {
       block().loop_time = t;
       block().steps = steps;
       timed = true;
-      out.loop_time += t;
-      out.steps += steps;
     }
   }
   return out;

@@ -47,16 +47,15 @@ struct RunStats {
 
 struct RunOutcome {
   double wall_time = 0.0;      // s, the whole process (start-up included)
-  double loop_time = 0.0;      // s, the sum of the runs' loop times
-  std::uint64_t steps = 0;     // the sum of their steps
   std::vector<RunStats> runs;  // each `run` of the deck, in order
   std::string log;             // path of log.liggghts
+  double loop_time() const;    // s, the sum of the runs' loop times
+  std::uint64_t steps() const; // the sum of their steps
 };
 
 RunOutcome run_liggghts(const RunRequest& request);
 
-// The timing and statistics lines of a LIGGGHTS log (every field of RunOutcome but wall_time and
-// log). A run's block opens at its "Memory usage per processor" line (printed at its set-up) or
+// The timing and statistics lines of a LIGGGHTS log (RunOutcome's runs). A run's block opens at its "Memory usage per processor" line (printed at its set-up) or
 // at a second "Loop time of" line; lines it does not know are skipped.
 RunOutcome summarize_log(const std::vector<std::string>& lines);
 
