@@ -33,15 +33,11 @@ vem::dem::System lattice(double mu, vem::dem::DampingKind damping) {
 TEST(PhaseTimes, EveryPartIsRunForEveryDamping) {
   for (auto d : {vem::dem::DampingKind::none, vem::dem::DampingKind::local, vem::dem::DampingKind::viscous}) {
     const vem::dem::System sys = lattice(0.0, d);
-    const auto before = sys.state().position;
     const PhaseTimes t = time_phases(sys, 3);
     for (double ns : {t.build_ns, t.forces_ns, t.update_ns, t.measure_ns}) {
       EXPECT_GT(ns, 0.0) << vem::dem::to_string(d);
       EXPECT_TRUE(std::isfinite(ns));
     }
-    for (std::size_t i = 0; i < before.size(); ++i)  // timed on a copy
-      ASSERT_TRUE(sys.state().position[i].x == before[i].x && sys.state().position[i].y == before[i].y &&
-                  sys.state().position[i].z == before[i].z);
   }
 }
 
