@@ -5,7 +5,8 @@
 # the CN observable. Flat lines mean linear cost. Run by hand on a quiet machine:
 #   bash scripts/bench-scaling.sh [OUT]              (default results/bench)
 #   bash scripts/bench-scaling.sh --plot-only [OUT]  (redraw from OUT/micro.csv)
-# writes OUT/micro.json (Google Benchmark's JSON, with the machine's context), OUT/micro.csv,
+# writes OUT/micro.json (Google Benchmark's JSON, with the machine's context and the build's
+# version line), OUT/micro.csv,
 # OUT/scaling.svg and OUT/scaling.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,7 +18,10 @@ if [ $plot_only = 0 ]; then
   [ -x build/vem_microbench ] || { echo "build/vem_microbench missing: install libbenchmark-dev and rebuild" >&2; exit 2; }
   # The kernels only: BM_DividerOnEveryThread (two threads, no per-particle counters) is run on
   # its own (docs/performance.md), and Google Benchmark's CSV needs every row's counters alike.
+  # The build's identity goes into micro.json's context (Google Benchmark splits it on commas).
+  version=$(./build/vem --version | head -1 | tr ',' ';')
   OMP_NUM_THREADS=1 ./build/vem_microbench --benchmark_min_time=0.2 \
+    --benchmark_context="vem=$version,command=bash scripts/bench-scaling.sh $out" \
     --benchmark_filter='BM_(Step|ForceKernel|NeighborBuild|Integrator|CoordinationNumber)/' \
     --benchmark_out="$out/micro.json" --benchmark_out_format=json --benchmark_format=csv > "$out/micro.csv"
 fi
