@@ -54,7 +54,7 @@ class FireStepper final : public Stepper {
         schedule_.rebuilt(ctx);
         stale_ = false;
       }
-      compute_forces(ctx, NoShear{}, pair_scale_);
+      compute_forces(ctx, NoShear{});
       const Powers pw = blocked_reduce(s.size(), Powers{}, powers_, [&](std::size_t b, std::size_t e) {
         Powers acc;
         for (std::size_t i = b; i < e; ++i) {
@@ -107,8 +107,7 @@ class FireStepper final : public Stepper {
   std::string name() const override { return "frictionless+fire"; }
   std::size_t tangential_state_size() const override { return 0; }
   std::size_t memory_bytes() const override {
-    return powers_.capacity() * sizeof(Powers) + scratch_.capacity() * sizeof(StepSums) +
-           pair_scale_.capacity() * sizeof(double);
+    return powers_.capacity() * sizeof(Powers) + scratch_.capacity() * sizeof(StepSums);
   }
 
  private:
@@ -119,7 +118,6 @@ class FireStepper final : public Stepper {
   std::vector<Powers> powers_;
   RebuildSchedule schedule_;
   std::vector<StepSums> scratch_;
-  std::vector<double> pair_scale_;  // half list: one force scale per entry
 };
 
 }  // namespace

@@ -12,133 +12,183 @@
 #include "step_context.hpp"
 #include "tight_resize.hpp"
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace vem::dem {
 
 // Frictionless: F_i = sum_j k_n,ij (r_i + r_j - |d|) d / |d|,  d = minimum image of x_i - x_j.
 //
 // The square root and the division share one divider unit, which sets the cost; a branch per
 // entry (a third of the entries are skin, not contact, in no predictable order) would expose
-// their latency at every misprediction. So rows are processed in blocks of kRows particles in
-// three passes over a small buffer:
+// their latency at every misprediction. So entries are walked in a flat loop (a loop per row
+// would pay a mispredicted exit per row, at 2 - 7 entries a row as much as the arithmetic) into a
+// small buffer, and the buffer is flushed in two plain loops:
 //   1. geometry of every entry; contacts are appended to the buffer without a branch;
-//   2. k (reach - r) / r for the buffered contacts: a plain loop the compiler vectorises (sqrtpd,
+//   2. k (reach - r) / r for the buffered contacts: a loop the compiler vectorises (sqrtpd,
 //      divpd: two contacts per divider operation, IEEE-exact like the scalar ones);
-//   3. each row sums its contacts in list order.
-// A contact's term and the summation order are those of the one-loop form: same bits.
+//   3. each contact's term d s is added to its row and subtracted from its partner (a half list:
+//      one pass, each pair evaluated once), in entry order.
+// So every particle's force is the sum, from +0 and in entry order, of the terms of the entries
+// that name it; a thread adds only its own particles' (ForceShares), which changes no sum.
 namespace detail {
+
+inline constexpr std::uint32_t kElsewhere = 0xffffffffu;  // a term another thread adds (or none)
 
 struct ContactBuffer {
   static constexpr std::size_t kCapacity = 256;
   double dx[kCapacity], dy[kCapacity], dz[kCapacity];
   double r2[kCapacity], reach[kCapacity], k_n[kCapacity], scale[kCapacity];
-  std::uint32_t row[kCapacity];    // particle index
-  std::uint32_t entry[kCapacity];  // list entry (half lists)
+  std::uint32_t row[kCapacity];      // particle that gets +d s, or kElsewhere
+  std::uint32_t partner[kCapacity];  // particle that gets -d s, or kElsewhere
   std::size_t count = 0;
 
-  // Passes 2 and 3 for the buffered contacts; force[row] accumulates. With `pair_scale` (half
-  // lists) each contact's scale is kept by entry for its partner's reaction.
-  void flush(Vec3* force, double* pair_scale) {
+  // With kTeam, a row or partner may be kElsewhere (its term goes to a scratch sum); without
+  // kReaction (a full list) partners take nothing.
+  template <bool kTeam, bool kReaction>
+  void flush(Vec3* force) {
     for (std::size_t m = 0; m < count; ++m) {
       const double r = std::sqrt(r2[m]);
       scale[m] = LinearNormal::force(k_n[m], reach[m] - r) / r;
     }
-    for (std::size_t m = 0; m < count; ++m) force[row[m]] += Vec3{dx[m], dy[m], dz[m]} * scale[m];
-    if (pair_scale != nullptr)
-      for (std::size_t m = 0; m < count; ++m) pair_scale[entry[m]] = scale[m];
+    Vec3 elsewhere{};
+    for (std::size_t m = 0; m < count; ++m) {
+      const Vec3 t = Vec3{dx[m], dy[m], dz[m]} * scale[m];
+      if constexpr (kTeam) {
+        (row[m] == kElsewhere ? elsewhere : force[row[m]]) += t;
+        (partner[m] == kElsewhere ? elsewhere : force[partner[m]]) -= t;
+      } else {
+        force[row[m]] += t;
+        if constexpr (kReaction) force[partner[m]] -= t;
+      }
+    }
     count = 0;
   }
 };
 
-// Pass 1 over the rows of one block: the rows' own contacts, walked as one flat loop over the
-// block's entries (a loop per row would pay a mispredicted exit per row, at 2 - 7 entries per
-// row as much as the arithmetic). With a half list, every entry's scale is also stored (0 for
-// entries not in contact) for pass 2.
-inline void row_block_forces(StepContext& ctx, std::size_t block, std::size_t rows, double* pair_scale) {
-  ParticleState& s = ctx.state;
-  const std::uint32_t* offsets = ctx.neighbors.offsets().data();
-  const std::uint32_t* indices = ctx.neighbors.indices().data();
-  const std::uint32_t* owners = ctx.neighbors.owners().data();
-  const Vec3* position = s.position.data();
-  const double* radius = s.radius.data();
-  const std::uint8_t* species = s.species.data();
-  const std::size_t species_count = ctx.pairs.species_count();
-  const double* k_table = ctx.pairs.k_n_row(0);
-  Vec3* force = s.force.data();
-  // A copy: the buffer's and the scales' double stores could otherwise alias the box's edges,
-  // and the compiler reloaded them for every entry.
-  const PeriodicBox box = ctx.box;
-  ContactBuffer buf;
-  const std::size_t i_begin = block * rows, i_end = std::min(s.size(), (block + 1) * rows);
-  for (std::size_t i = i_begin; i < i_end; ++i) force[i] = Vec3{};
-  for (std::uint32_t k = offsets[i_begin]; k < offsets[i_end]; ++k) {
-    const std::uint32_t i = owners[k], j = indices[k];
-    const Vec3 d = box.min_image(position[i] - position[j]);
+// What the pair walk reads, taken out of the context once.
+struct PairArrays {
+  const std::uint32_t* offsets;
+  const std::uint32_t* indices;
+  const std::uint32_t* owners;
+  const Vec3* position;
+  const double* radius;
+  const std::uint8_t* species;
+  std::size_t species_count;
+  const double* k_table;
+  Vec3* force;
+
+  explicit PairArrays(StepContext& ctx)
+      : offsets(ctx.neighbors.offsets().data()),
+        indices(ctx.neighbors.indices().data()),
+        owners(ctx.neighbors.owners().data()),
+        position(ctx.state.position.data()),
+        radius(ctx.state.radius.data()),
+        species(ctx.state.species.data()),
+        species_count(ctx.pairs.species_count()),
+        k_table(ctx.pairs.k_n_row(0)),
+        force(ctx.state.force.data()) {}
+};
+
+// Entries [k_begin, k_end) into the buffer; `row_of(i)` and `partner_of(j)` give the particle
+// whose force takes the term, or kElsewhere. `box` is a copy held by the caller: the buffer's
+// double stores could otherwise alias the box's edges, and the compiler reloaded them per entry.
+template <bool kTeam, bool kReaction, class RowOf, class PartnerOf>
+inline void walk(const PairArrays& a, const PeriodicBox& box, std::uint32_t k_begin, std::uint32_t k_end,
+                 ContactBuffer& buf, RowOf&& row_of, PartnerOf&& partner_of) {
+  for (std::uint32_t k = k_begin; k < k_end; ++k) {
+    const std::uint32_t i = a.owners[k], j = a.indices[k];
+    const Vec3 d = box.min_image(a.position[i] - a.position[j]);
     const double r2 = dot(d, d);
-    const double reach = radius[i] + radius[j];
+    const double reach = a.radius[i] + a.radius[j];
     const std::size_t c = buf.count;
     buf.dx[c] = d.x, buf.dy[c] = d.y, buf.dz[c] = d.z;
-    buf.r2[c] = r2, buf.reach[c] = reach, buf.k_n[c] = k_table[species[i] * species_count + species[j]];
-    buf.row[c] = i;
-    buf.entry[c] = k;
-    if (pair_scale != nullptr) pair_scale[k] = 0.0;
+    buf.r2[c] = r2, buf.reach[c] = reach, buf.k_n[c] = a.k_table[a.species[i] * a.species_count + a.species[j]];
+    buf.row[c] = row_of(i);
+    buf.partner[c] = partner_of(j);
     buf.count += static_cast<std::size_t>((r2 < reach * reach) & (r2 > 0.0));
-    if (buf.count == ContactBuffer::kCapacity) buf.flush(force, pair_scale);
+    if (buf.count == ContactBuffer::kCapacity) buf.flush<kTeam, kReaction>(a.force);
   }
-  buf.flush(force, pair_scale);
+}
+
+// Full list, one block of rows: each row sums its own entries.
+inline void full_rows(StepContext& ctx, std::size_t block) {
+  const PairArrays a(ctx);
+  const PeriodicBox box = ctx.box;
+  ContactBuffer buf;
+  const std::size_t n = ctx.state.size();
+  const std::size_t i_begin = block * kForceRows, i_end = std::min(n, (block + 1) * kForceRows);
+  for (std::size_t i = i_begin; i < i_end; ++i) a.force[i] = Vec3{};
+  walk<false, false>(a, box, a.offsets[i_begin], a.offsets[i_end], buf, [](std::uint32_t i) { return i; },
+                     [](std::uint32_t) { return kElsewhere; });
+  buf.flush<false, false>(a.force);
+}
+
+// Half list on one thread: every entry, both particles.
+inline void half_all(StepContext& ctx) {
+  const PairArrays a(ctx);
+  const PeriodicBox box = ctx.box;
+  ContactBuffer buf;
+  const std::size_t n = ctx.state.size();
+  for (std::size_t i = 0; i < n; ++i) a.force[i] = Vec3{};
+  const auto self = [](std::uint32_t p) { return p; };
+  walk<false, true>(a, box, a.offsets[0], a.offsets[n], buf, self, self);
+  buf.flush<false, true>(a.force);
+}
+
+// Half list, thread t of the shares' team: its rows' entries, with the foreign entries merged in
+// at their places in entry order.
+inline void half_share(StepContext& ctx, const ForceShares& shares, int t) {
+  const PairArrays a(ctx);
+  const PeriodicBox box = ctx.box;
+  ContactBuffer buf;
+  const auto mine = [&shares, t](std::uint32_t p) { return shares.mine(p, t) ? p : kElsewhere; };
+  const auto& rows = shares.rows[static_cast<std::size_t>(t)];
+  for (const ForceShares::Rows& r : rows)
+    for (std::uint32_t i = r.begin; i < r.end; ++i) a.force[i] = Vec3{};
+  const auto& foreign = shares.foreign[static_cast<std::size_t>(t)];
+  std::size_t f = 0;
+  auto foreign_before = [&](std::uint32_t k_end) {
+    for (; f < foreign.size() && foreign[f] < k_end; ++f) walk<true, true>(a, box, foreign[f], foreign[f] + 1, buf, mine, mine);
+  };
+  for (const ForceShares::Rows& r : rows) {
+    foreign_before(a.offsets[r.begin]);
+    walk<true, true>(a, box, a.offsets[r.begin], a.offsets[r.end], buf, mine, mine);
+  }
+  foreign_before(kElsewhere);
+  buf.flush<true, true>(a.force);
 }
 
 }  // namespace detail
 
-// How the frictionless passes split among threads (parallel_for_blocks): blocks of kForceRows
-// rows, threaded from kForceMinBlocks blocks on, each block's cost its entries plus a row's fixed
-// work counted as one entry (`first`: a row's or a partner's first entry, n + 1 of them). Public
-// so that a model of the split (vem bench's traffic table) replays this very split.
-inline constexpr std::size_t kForceRows = 64;
-inline constexpr long long kForceMinBlocks = kParallelMin / static_cast<long long>(kForceRows);
-inline auto force_cost_before(const std::vector<std::uint32_t>& first, std::size_t n) {
-  return [&first, n](std::size_t b) {
-    const std::size_t i = std::min(n, b * kForceRows);
-    return static_cast<std::size_t>(first[i]) + i;
-  };
-}
-
-// `pair_scale` is the half list's per-entry scratch (one double per entry), kept by the caller.
-inline void compute_forces(StepContext& ctx, NoShear, std::vector<double>& pair_scale) {
-  constexpr std::size_t kRows = kForceRows;
+// Full lists split their blocks as parallel_for_blocks does; half lists as the list's
+// ForceShares say, for the team of its last build. When the team is another now (the thread count
+// changed since the build), one thread does it all: the same sums.
+inline void compute_forces(StepContext& ctx, NoShear) {
   const std::size_t n = ctx.state.size();
-  const std::size_t blocks = (n + kRows - 1) / kRows;
-  const long long min_blocks = kForceMinBlocks;
-  auto cost_of = [n](const std::vector<std::uint32_t>& first) { return force_cost_before(first, n); };
-  const auto rows_cost = cost_of(ctx.neighbors.offsets());
-  // Every pass splits each species' run alike, so a thread's particles stay in its cache.
-  const Segments runs = ctx.neighbors.runs().in_blocks(kRows);
   if (ctx.neighbors.kind() == ListKind::full) {
-    parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, nullptr); },
-                        rows_cost, min_blocks, runs);
+    const std::size_t blocks = (n + kForceRows - 1) / kForceRows;
+    // Every block splits each species' run alike, so a thread's particles stay in its cache.
+    parallel_for_blocks(blocks, [&](std::size_t b) { detail::full_rows(ctx, b); },
+                        force_cost_before(ctx.neighbors.offsets(), n), kForceMinBlocks,
+                        ctx.neighbors.runs().in_blocks(kForceRows));
     return;
   }
-  // Half list. Pass 1: each pair once, in the row that holds it. Pass 2: particle j takes
-  // the reaction -d s of every pair that row i holds, d recomputed from the same operands, so it
-  // is the exact negative of i's term (Newton's third law to the last bit). Each particle's sum
-  // runs in a fixed order (own row, then owners ascending) whatever the thread count.
-  resize_tight(pair_scale, ctx.neighbors.entries());
-  double* scale = pair_scale.data();
-  parallel_for_blocks(blocks, [&](std::size_t b) { detail::row_block_forces(ctx, b, kRows, scale); },
-                      rows_cost, min_blocks, runs);
-  const Vec3* position = ctx.state.position.data();
-  Vec3* force = ctx.state.force.data();
-  const std::uint32_t* indices = ctx.neighbors.indices().data();
-  const std::uint32_t* first = ctx.neighbors.partner_offsets().data();
-  const std::uint32_t* owners = ctx.neighbors.owners().data();
-  const std::uint32_t* partners = ctx.neighbors.partner_entries().data();
-  parallel_for_blocks(blocks, [&](std::size_t b) {  // flat over the block's partner entries, j ascending
-    const PeriodicBox box = ctx.box;  // a copy, as in pass 1: the force stores could alias it
-    const std::size_t j_begin = b * kRows, j_end = std::min(n, (b + 1) * kRows);
-    for (std::uint32_t m = first[j_begin]; m < first[j_end]; ++m) {
-      const std::uint32_t k = partners[m], j = indices[k];
-      force[j] -= box.min_image(position[owners[k]] - position[j]) * scale[k];
-    }
-  }, cost_of(ctx.neighbors.partner_offsets()), min_blocks, runs);
+  const ForceShares& shares = ctx.neighbors.force_shares();
+  if (shares.team == 1 || shares.team != team_size_now() || shares.thread_of_block.size() * kForceRows < n) {
+    detail::half_all(ctx);
+    return;
+  }
+#pragma omp parallel num_threads(shares.team)
+  {
+#ifdef _OPENMP
+    if (omp_get_num_threads() == shares.team) detail::half_share(ctx, shares, omp_get_thread_num());
+    else if (omp_get_thread_num() == 0) detail::half_all(ctx);
+#else
+    detail::half_all(ctx);
+#endif
+  }
 }
 
 // Frictional: adds the shear spring (one per list entry, in `springs`) and the torques.

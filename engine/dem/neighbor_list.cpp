@@ -275,33 +275,72 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
     for (std::size_t i = 0; i < n; ++i)
       std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
   }
-  if (kind_ == ListKind::half) build_partners();
-  else {
-    partner_offsets_.clear();
-    partners_.clear();
-  }
+  const std::size_t blocks = (n + kForceRows - 1) / kForceRows;
+  const int force_team = kind_ == ListKind::half && static_cast<long long>(blocks) >= kForceMinBlocks ? team_size_now() : 1;
+  share_force_rows(offsets_, indices_, owners_, runs_, force_team, shares_);
   ++builds_;
 }
 
-// Counting sort of the entries by partner; rows are visited in order, so each partner's owners
-// ascend. Serial: it touches each entry twice, a small fraction of the scan that made them.
-void NeighborList::build_partners() {
-  const std::size_t n = offsets_.size() - 1;
-  partner_offsets_.assign(n + 1, 0);
-  for (std::uint32_t j : indices_) ++partner_offsets_[j + 1];
-  for (std::size_t j = 0; j < n; ++j) partner_offsets_[j + 1] += partner_offsets_[j];
-  resize_tight(partners_, indices_.size());
-  // partner_offsets_[j] is j's next free slot during the fill, and j + 1's start after it.
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) partners_[partner_offsets_[indices_[k]]++] = k;
-  for (std::size_t j = n; j > 0; --j) partner_offsets_[j] = partner_offsets_[j - 1];
-  partner_offsets_[0] = 0;
+void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vector<std::uint32_t>& indices,
+                      const std::vector<std::uint32_t>& owners, const Segments& runs, int team, ForceShares& out) {
+  const std::size_t n = offsets.size() - 1;
+  const std::size_t blocks = (n + kForceRows - 1) / kForceRows;
+  if (static_cast<long long>(blocks) < kForceMinBlocks || team < 1) team = 1;
+  out.team = team;
+  const auto t_count = static_cast<std::size_t>(team);
+  out.rows.resize(t_count);
+  out.foreign.resize(t_count);
+  out.thread_of_block.assign(blocks, 0);
+  const Segments in_blocks = runs.in_blocks(kForceRows);
+  Segments whole;
+  const Segments& split = block_runs(in_blocks, blocks, whole);
+  const auto cost_before = force_cost_before(offsets, n);
+  for (int t = 0; t < team; ++t) {
+    auto& rows = out.rows[static_cast<std::size_t>(t)];
+    rows.clear();
+    for (std::size_t r = 0; r < split.count; ++r) {
+      const auto [begin, end] = block_stretch(split, r, t, team, blocks, cost_before);
+      if (begin == end) continue;
+      std::fill(out.thread_of_block.begin() + static_cast<std::ptrdiff_t>(begin),
+                out.thread_of_block.begin() + static_cast<std::ptrdiff_t>(end), static_cast<std::uint16_t>(t));
+      rows.push_back({static_cast<std::uint32_t>(begin * kForceRows),
+                      static_cast<std::uint32_t>(std::min(n, end * kForceRows))});
+    }
+  }
+  if (team == 1) {
+    out.foreign[0].clear();
+    return;
+  }
+  // Each thread gathers its own (its first touch puts them in its memory); a smaller team than
+  // asked (inside another parallel region) shares the work out.
+  const std::size_t entries = indices.size();
+#pragma omp parallel num_threads(team)
+  {
+#ifdef _OPENMP
+    const int first = omp_get_thread_num(), stride = omp_get_num_threads();
+#else
+    const int first = 0, stride = 1;
+#endif
+    for (int t = first; t < team; t += stride) {
+      auto& f = out.foreign[static_cast<std::size_t>(t)];
+      f.clear();
+      for (std::size_t k = 0; k < entries; ++k)
+        if (out.mine(indices[k], t) && !out.mine(owners[k], t)) f.push_back(static_cast<std::uint32_t>(k));
+    }
+  }
+}
+
+std::size_t ForceShares::memory_bytes() const {
+  std::size_t b = thread_of_block.capacity() * sizeof(std::uint16_t) + rows.capacity() * sizeof(rows[0]) +
+                  foreign.capacity() * sizeof(foreign[0]);
+  for (const auto& r : rows) b += r.capacity() * sizeof(Rows);
+  for (const auto& f : foreign) b += f.capacity() * sizeof(std::uint32_t);
+  return b;
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  std::size_t b = (offsets_.capacity() + indices_.capacity() + owners_.capacity() + partner_offsets_.capacity() +
-                   partners_.capacity()) *
-                  sizeof(std::uint32_t);
+  std::size_t b = (offsets_.capacity() + indices_.capacity() + owners_.capacity()) * sizeof(std::uint32_t) +
+                  shares_.memory_bytes();
   for (const auto& rows : thread_rows_) b += rows.capacity() * sizeof(std::uint32_t);
   for (const auto& g : grids_) b += g.start.capacity() * sizeof(std::uint32_t) + g.packed.capacity() * sizeof(Grid::Entry);
   return b;

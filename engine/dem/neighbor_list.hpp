@@ -4,9 +4,9 @@
 // Two kinds:
 // - full: pair (i, j) appears in row i and in row j. Each particle sums its own force with no
 //   atomics and in a fixed order. The frictional kernel needs it: each row keeps its own springs.
-// - half: pair (i, j) appears once, in one of the two rows (the half stencil: see scan_row), and
-//   the transposed index `partners(j)` names the entries k that hold j (their rows are owners()[k]). The frictionless kernel evaluates each pair once
-//   and hands the reaction to j through that index, again with no atomics and in a fixed order.
+// - half: pair (i, j) appears once, in one of the two rows (the half stencil: see scan_row). The
+//   frictionless kernel evaluates each pair once and adds it to both particles, each thread only
+//   to its own (ForceShares below), again with no atomics and in a fixed order.
 // Either way forces do not depend on the thread count.
 //
 // The scan reads a float copy of each position (x0, the reference) and takes every particle of
@@ -25,6 +25,7 @@
 // (about one particle per cell at least), and particle i of species a scans the cells of grid b
 // within ceil((R_a + R_b + skin) / cell edge) in each direction: a wider stencil where
 // large particles meet small cells.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -37,6 +38,41 @@
 namespace vem::dem {
 
 enum class ListKind : std::uint8_t { full, half };
+
+// How the frictionless force pass (force_kernel.hpp) splits a half list among a team of threads.
+// Rows go in blocks of kForceRows; in every species run each thread takes one contiguous stretch
+// of blocks holding an equal share of the run's cost, a row's entries plus one (force_cost_before,
+// `first` a row's first entry, n + 1 of them), threaded from kForceMinBlocks blocks on. Thread t
+// adds every force on its own particles: those of the pairs its rows hold, and the reactions of
+// foreign[t], the entries of other threads' rows whose partner is one of its particles. Such an
+// entry is evaluated by both threads from the same operands, so each particle's sum is that of one
+// thread, term for term, in entry order.
+inline constexpr std::size_t kForceRows = 64;
+inline constexpr long long kForceMinBlocks = kParallelMin / static_cast<long long>(kForceRows);
+inline auto force_cost_before(const std::vector<std::uint32_t>& first, std::size_t n) {
+  return [&first, n](std::size_t b) {
+    const std::size_t i = std::min(n, b * kForceRows);
+    return static_cast<std::size_t>(first[i]) + i;
+  };
+}
+
+struct ForceShares {
+  struct Rows {
+    std::uint32_t begin, end;  // particles [begin, end)
+  };
+  int team = 1;
+  std::vector<std::uint16_t> thread_of_block;          // per block of kForceRows rows
+  std::vector<std::vector<Rows>> rows;                 // per thread: its stretches, ascending
+  std::vector<std::vector<std::uint32_t>> foreign;     // per thread: entries, ascending
+  bool mine(std::size_t particle, int t) const { return thread_of_block[particle / kForceRows] == t; }
+  std::size_t memory_bytes() const;
+};
+
+// The shares of a list of n rows (offsets, n + 1 of them; indices and owners, one per entry) among
+// `team` threads; a team of one when there are fewer than kForceMinBlocks blocks. The foreign
+// entries are gathered on `team` threads.
+void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vector<std::uint32_t>& indices,
+                      const std::vector<std::uint32_t>& owners, const Segments& runs, int team, ForceShares& out);
 
 class NeighborList {
  public:
@@ -74,13 +110,9 @@ class NeighborList {
   const std::vector<std::uint32_t>& indices() const { return indices_; }
   // The row of each entry: lets a kernel walk a block's entries as one flat loop.
   const std::vector<std::uint32_t>& owners() const { return owners_; }
-  const std::vector<std::uint32_t>& partner_offsets() const { return partner_offsets_; }
-  const std::vector<std::uint32_t>& partner_entries() const { return partners_; }
-  // Half lists: the entries of other rows that hold particle j, owners ascending (empty for full lists).
-  std::span<const std::uint32_t> partners(std::size_t j) const {
-    if (kind_ != ListKind::half) return {};
-    return {partners_.data() + partner_offsets_[j], partners_.data() + partner_offsets_[j + 1]};
-  }
+  // Half lists: the force pass's split for the team the last build saw (omp_get_max_threads(); a
+  // team of one for full lists).
+  const ForceShares& force_shares() const { return shares_; }
   std::size_t entries() const { return indices_.size(); }
   // The runs of one species in particle order at the last build: every threaded loop over
   // particles splits them alike (parallel.hpp).
@@ -114,7 +146,6 @@ class NeighborList {
   // offsets_[i + 1] to row i's length (or to its end in out when `absolute`). Returns the end.
   std::size_t scan_share(int t, int team, const ParticleState& state, const PeriodicBox& box,
                          std::vector<std::uint32_t>& out, bool absolute);
-  void build_partners();
 
   double skin_;
   double margin_ = 0.0;  // m, bound on the float rounding of a separation plus a radius sum
@@ -125,8 +156,7 @@ class NeighborList {
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint32_t> owners_;
-  std::vector<std::uint32_t> partner_offsets_;  // half lists: size n + 1, into partners_
-  std::vector<std::uint32_t> partners_;          // entries, grouped by partner
+  ForceShares shares_;
   Segments runs_;
   std::size_t builds_ = 0;
   mutable std::size_t checks_ = 0;

@@ -5,6 +5,7 @@
 // A run is therefore bit-identical on 1 or 2 threads, which the resume test relies on.
 #include <algorithm>
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 #ifdef _OPENMP
@@ -18,6 +19,15 @@ inline constexpr std::size_t kReductionBlock = 1024;
 // Below this many particles a loop runs on one thread: forking costs more than it saves, and
 // spinning threads on a loaded machine turn microseconds into milliseconds.
 inline constexpr long long kParallelMin = 4096;
+
+// The team a parallel region opened here would get: one inside another region (no nesting).
+inline int team_size_now() {
+#ifdef _OPENMP
+  return omp_in_parallel() ? 1 : omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
 
 // body(i) for i in [0, n), in parallel when n >= min_parallel (a loop over blocks of particles
 // passes kParallelMin / block size).
@@ -72,11 +82,40 @@ struct Segments {
   }
 };
 
+// The split of parallel_for_blocks below: runs that do not cover every block (stale, or never
+// set) would skip blocks, so those are split as one run.
+inline const Segments& block_runs(const Segments& runs, std::size_t blocks, Segments& whole) {
+  if (runs.count > 0 && runs.bounds[runs.count] >= blocks) return runs;
+  whole = Segments::whole(blocks);
+  return whole;
+}
+
+// Thread t's stretch [begin, end) of run r of `split` (in blocks) among `threads`: the blocks
+// from the first whose cost-before reaches t / threads of the run's cost to the first that
+// reaches (t + 1) / threads. `cost_before(b)` is the cost of blocks [0, b), non-decreasing.
+template <class CostBefore>
+std::pair<std::size_t, std::size_t> block_stretch(const Segments& split, std::size_t r, int t, int threads,
+                                                  std::size_t blocks, CostBefore&& cost_before) {
+  const std::size_t r_begin = split.bounds[r], r_end = std::min(split.bounds[r + 1], blocks);
+  const double before = static_cast<double>(cost_before(r_begin));
+  const double total = static_cast<double>(cost_before(r_end)) - before;
+  auto first_at = [&](int share) {  // binary search
+    const double target = before + total * share / threads;
+    std::size_t lo = r_begin, hi = r_end;
+    while (lo < hi) {
+      const std::size_t mid = lo + (hi - lo) / 2;
+      if (static_cast<double>(cost_before(mid)) < target) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  };
+  return {t == 0 ? r_begin : first_at(t), t + 1 == threads ? r_end : first_at(t + 1)};
+}
+
 // body(b) for blocks b in [0, blocks) whose costs differ (a half list puts every S-V pair in the
-// rows of one species and their reactions in the other's): in every run of `runs` (in blocks),
-// each thread takes one contiguous stretch of blocks holding an equal share of that run's cost.
-// `cost_before(b)` is the cost of blocks [0, b), non-decreasing. Each block writes only its own
-// particles, so the result does not depend on the split.
+// rows of one species): in every run of `runs` (in blocks), each thread takes one contiguous
+// stretch of blocks holding an equal share of that run's cost (block_stretch). Each block
+// writes only its own particles, so the result does not depend on the split.
 template <class Body, class CostBefore>
 void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_before, long long min_parallel,
                          const Segments& runs) {
@@ -85,8 +124,8 @@ void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_befo
     for (std::size_t b = 0; b < blocks; ++b) body(b);
     return;
   }
-  // Runs that do not cover every block (stale, or never set) would skip blocks: split as one.
-  const Segments& split = runs.count > 0 && runs.bounds[runs.count] >= blocks ? runs : Segments::whole(blocks);
+  Segments whole;
+  const Segments& split = block_runs(runs, blocks, whole);
 #pragma omp parallel
   {
     int t = 0, threads = 1;
@@ -95,22 +134,7 @@ void parallel_for_blocks(std::size_t blocks, Body&& body, CostBefore&& cost_befo
     threads = omp_get_num_threads();
 #endif
     for (std::size_t r = 0; r < split.count; ++r) {
-      const std::size_t r_begin = split.bounds[r], r_end = std::min(split.bounds[r + 1], blocks);
-      const double before = static_cast<double>(cost_before(r_begin));
-      const double total = static_cast<double>(cost_before(r_end)) - before;
-      // First block of the run whose cost-before reaches share of the run's cost (binary search).
-      auto first_at = [&](int share) {
-        const double target = before + total * share / threads;
-        std::size_t lo = r_begin, hi = r_end;
-        while (lo < hi) {
-          const std::size_t mid = lo + (hi - lo) / 2;
-          if (static_cast<double>(cost_before(mid)) < target) lo = mid + 1;
-          else hi = mid;
-        }
-        return lo;
-      };
-      const std::size_t begin = t == 0 ? r_begin : first_at(t);
-      const std::size_t end = t + 1 == threads ? r_end : first_at(t + 1);
+      const auto [begin, end] = block_stretch(split, r, t, threads, blocks, cost_before);
       for (std::size_t b = begin; b < end; ++b) body(b);
     }
   }

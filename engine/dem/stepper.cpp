@@ -78,7 +78,7 @@ class StepperImpl final : public Stepper {
         schedule_.rebuilt(ctx);
       }
       if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
-      else compute_forces(ctx, Shear{}, pair_scale_);
+      else compute_forces(ctx, Shear{});
       const StepSums sums = integrate(ctx, damping_, scratch_);
       ke = sums.kinetic_energy;
       due = schedule_.after_step(ctx, sums.speed_squared, ctx.dt);
@@ -97,8 +97,8 @@ class StepperImpl final : public Stepper {
   }
   std::size_t tangential_state_size() const override { return store_.springs.size(); }
   std::size_t memory_bytes() const override {
-    return store_.springs.capacity() * sizeof(Vec3) + pair_scale_.capacity() * sizeof(double) +
-           scratch_.capacity() * sizeof(StepSums) + pending_.capacity() * sizeof(SpringRecord);
+    return store_.springs.capacity() * sizeof(Vec3) + scratch_.capacity() * sizeof(StepSums) +
+           pending_.capacity() * sizeof(SpringRecord);
   }
 
   std::vector<SpringRecord> export_springs(const NeighborList& list) const override {
@@ -133,7 +133,6 @@ class StepperImpl final : public Stepper {
   std::vector<SpringRecord> pending_;
   bool have_pending_ = false;
   std::vector<StepSums> scratch_;
-  std::vector<double> pair_scale_;  // half list: one force scale per entry
 };
 
 template <class Shear>

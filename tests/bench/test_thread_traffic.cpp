@@ -45,17 +45,16 @@ TEST(ThreadTraffic, TwoThreadsTradeTheBoundaryPlanes) {
   const vem::dem::System sys = lattice(16);
   const ThreadTraffic two = thread_traffic(sys, 2);
   EXPECT_EQ(two.entries_across, 2u * 256u);
-  // Every pass splits at the same particle (2048 x 24 bytes: a line boundary), so each thread
+  // Both passes split at the same particle (2048 x 24 bytes: a line boundary), and each thread
   // writes and reads the forces of its own particles only.
   EXPECT_EQ(two.force_lines, 0u);
   // A boundary plane's positions are 256 x 24 bytes = 96 lines, and each of the four boundary
-  // planes moves twice a step: the other thread reads it (pass 1 or 2), then its own thread
-  // writes it again (the update), which takes it back.
+  // planes moves twice a step: the other thread reads it (as a row's partner, or as the row of a
+  // foreign entry), then its own thread writes it again (the update), which takes it back.
   EXPECT_EQ(two.position_lines, 2u * 4u * 96u);
-  // The half stencil puts the pairs across in the rows of planes 7 and 15 (3 entries a row:
-  // 256 x 3 x 8 bytes = 96 lines each, line-aligned). The partner's thread reads them in pass 2,
-  // and the row's thread writes them again in pass 1: two moves a line.
-  EXPECT_EQ(two.scale_lines, 2u * 2u * 96u);
+  // The pairs across are evaluated by both threads: one as its row's entry, one as a foreign
+  // entry of its partner's.
+  EXPECT_EQ(two.entries_twice, 2u * 256u);
 }
 
 TEST(ThreadTraffic, RejectsAFullList) {

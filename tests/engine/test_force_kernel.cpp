@@ -1,10 +1,12 @@
-// The frictionless force passes against their formulas, written out here one entry at a time:
-//   row i:      F_i = +0 + sum over the contacts of row i, in list order, of d (k (reach - r) / r),
-//   half lists: then F_j -= d s for every entry of another row that holds j, owners ascending,
-// with d = minimum image of x_i - x_j, r = |d|, reach = r_i + r_j, s = 0 for entries not in
-// contact (r >= reach, or r = 0). The engine evaluates two entries at a time where SSE2 is there
-// (force_kernel.hpp); it must give these very bits, for full and half lists, odd entry counts
-// per block, coincident particles and pairs across every face of the box.
+// The frictionless force pass against its formula, written out here one entry at a time:
+//   every F starts at +0; for each entry k in list order (rows ascending), with s its scale,
+//   F_i += d s for its row i and, with a half list, F_j -= d s for its partner j,
+// with d = minimum image of x_i - x_j, r = |d|, reach = r_i + r_j, s = k (reach - r) / r for
+// entries in contact and no term otherwise (r >= reach, or r = 0). The engine buffers the
+// contacts and evaluates two at a time where SSE2 is there, and on several threads each thread
+// adds only its own particles' terms (force_kernel.hpp); it must give these very bits, for full
+// and half lists, odd entry counts per block, coincident particles, pairs across every face of
+// the box, and every team size.
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -13,6 +15,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "dem/force_kernel.hpp"
@@ -50,45 +53,42 @@ struct Packing {
   }
 };
 
-std::vector<Vec3> reference_forces(const Packing& p, const NeighborList& list, std::vector<double>& scale) {
+std::vector<Vec3> reference_forces(const Packing& p, const NeighborList& list, std::size_t& contacts) {
   const ParticleState& s = p.state;
   std::vector<Vec3> f(s.size());
-  scale.assign(list.entries(), 0.0);
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    Vec3 sum{};
+  contacts = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
     for (std::uint32_t k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k) {
       const std::uint32_t j = list.indices()[k];
       const Vec3 d = p.box.min_image(s.position[i] - s.position[j]);
       const double r2 = dot(d, d), reach = s.radius[i] + s.radius[j];
       if (!(r2 < reach * reach) || r2 == 0.0) continue;
+      ++contacts;
       const double r = std::sqrt(r2);
-      scale[k] = p.pairs.k_n(s.species[i], s.species[j]) * (reach - r) / r;
-      sum += d * scale[k];
+      const Vec3 term = d * (p.pairs.k_n(s.species[i], s.species[j]) * (reach - r) / r);
+      f[i] += term;
+      if (list.kind() == ListKind::half) f[j] -= term;
     }
-    f[i] = sum;
-  }
-  if (list.kind() == ListKind::half)
-    for (std::size_t j = 0; j < s.size(); ++j)
-      for (std::uint32_t k : list.partners(j))
-        f[j] -= p.box.min_image(s.position[list.owners()[k]] - s.position[j]) * scale[k];
   return f;
 }
 
 bool same_bits(double a, double b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
 // Returns the number of blocks of 64 rows with an odd number of entries (a vector loop's tail).
-std::size_t expect_formula_bits(std::size_t n, ListKind kind) {
+// The list is built on `build_threads` and the forces computed on the threads set now.
+std::size_t expect_formula_bits(std::size_t n, ListKind kind, int build_threads = omp_get_max_threads()) {
   Packing p(n);
   NeighborList list(0.1, kind);
+  const int now = omp_get_max_threads();
+  omp_set_num_threads(build_threads);
   list.build(p.state, p.box);
-  std::vector<double> expected_scale;
-  const std::vector<Vec3> expected = reference_forces(p, list, expected_scale);
-  std::vector<double> scale;
+  omp_set_num_threads(now);
+  std::size_t contacts = 0;
+  const std::vector<Vec3> expected = reference_forces(p, list, contacts);
   StepContext ctx{p.state, p.box, p.pairs, list, 1e-3};
-  compute_forces(ctx, NoShear{}, scale);
+  compute_forces(ctx, NoShear{});
 
-  std::size_t contacts = 0, odd_blocks = 0, wrapped = 0, coincident = 0;
-  for (std::size_t k = 0; k < list.entries(); ++k) contacts += expected_scale[k] != 0.0;
+  std::size_t odd_blocks = 0, wrapped = 0, coincident = 0;
   for (std::size_t b = 0; b * 64 < n; ++b) odd_blocks += (list.offsets()[std::min(n, b * 64 + 64)] - list.offsets()[b * 64]) % 2;
   const Vec3& l = p.box.edges();
   for (std::size_t k = 0; k < list.entries(); ++k) {
@@ -115,14 +115,6 @@ std::size_t expect_formula_bits(std::size_t n, ListKind kind) {
     EXPECT_TRUE(std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z)) << "particle " << i;
   }
   EXPECT_EQ(differ, 0u);
-  if (kind == ListKind::half) {
-    EXPECT_EQ(scale.size(), expected_scale.size());
-    std::size_t scales_differ = 0;
-    for (std::size_t k = 0; k < std::min(scale.size(), expected_scale.size()); ++k)
-      if (!same_bits(scale[k], expected_scale[k]) && scales_differ++ < 5)
-        ADD_FAILURE() << "entry " << k << ": " << scale[k] << " against " << expected_scale[k];
-    EXPECT_EQ(scales_differ, 0u);
-  }
   return odd_blocks;
 }
 
@@ -135,9 +127,9 @@ TEST(ForceKernel, HalfListGivesTheFormulasBits) {
   EXPECT_GT(odd_blocks, 0u);
 }
 
-// On several threads each pass gives every thread its share of the blocks: the same bits at
-// every team size (5121 and 20000 particles are split; 2, 3 and 4 threads cut the species' runs
-// at different places).
+// On several threads each thread adds its own particles' terms, those of the entries of other
+// threads' rows merged in at their places: the same bits at every team size (5121 and 20000
+// particles are split; 2, 3 and 4 threads cut the species' runs at different places).
 TEST(ForceKernel, HalfListGivesTheFormulasBitsOnEveryTeam) {
   const int saved = omp_get_max_threads();
   for (int threads : {1, 2, 3, 4})
@@ -145,7 +137,27 @@ TEST(ForceKernel, HalfListGivesTheFormulasBitsOnEveryTeam) {
       SCOPED_TRACE(::testing::Message() << threads << " threads, " << n << " particles");
       omp_set_num_threads(threads);
       expect_formula_bits(n, ListKind::half);
+      // The team ran: the list's shares are for this team, and other threads' rows hold
+      // partners of each thread's particles (the merge is exercised).
+      Packing p(n);
+      NeighborList list(0.1, ListKind::half);
+      list.build(p.state, p.box);
+      const ForceShares& shares = list.force_shares();
+      EXPECT_EQ(shares.team, threads);
+      for (int t = 0; t < shares.team && threads > 1; ++t) EXPECT_GT(shares.foreign[static_cast<std::size_t>(t)].size(), 0u);
     }
+  omp_set_num_threads(saved);
+}
+
+// A list built for one team and forces computed on another (the thread count changed since the
+// build): one thread does it all, the same bits.
+TEST(ForceKernel, HalfListBuiltForAnotherTeamGivesTheSameBits) {
+  const int saved = omp_get_max_threads();
+  for (auto [build, now] : {std::pair{2, 1}, std::pair{1, 2}, std::pair{3, 2}}) {
+    SCOPED_TRACE(::testing::Message() << "built on " << build << ", forces on " << now);
+    omp_set_num_threads(now);
+    expect_formula_bits(20000, ListKind::half, build);
+  }
   omp_set_num_threads(saved);
 }
 

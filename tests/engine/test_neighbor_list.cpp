@@ -33,22 +33,45 @@ bool in_row(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
   return std::find(row.begin(), row.end(), j) != row.end();
 }
 
-// Pair (i, j) is listed: in both rows of a full list; in exactly one row of a half list, and then
-// the transposed index of the other particle names that entry.
+// Pair (i, j) is listed: in both rows of a full list; in exactly one row of a half list.
 bool listed(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
   if (list.kind() == ListKind::full) return in_row(list, i, j) && in_row(list, j, i);
-  if (in_row(list, i, j) == in_row(list, j, i)) return false;
-  const std::uint32_t owner = in_row(list, i, j) ? i : j, partner = owner == i ? j : i;
-  for (std::uint32_t k : list.partners(partner))
-    if (list.owners()[k] == owner && list.indices()[k] == partner) return true;
-  return false;
+  return in_row(list, i, j) != in_row(list, j, i);
+}
+
+// The force pass's shares: every particle belongs to one thread, whose stretches are ascending,
+// disjoint and cover every particle; foreign[t] is exactly the entries, ascending, whose partner
+// is t's and whose row is not.
+void expect_shares_well_formed(const NeighborList& list) {
+  const ForceShares& sh = list.force_shares();
+  const std::size_t n = list.particle_count();
+  ASSERT_GE(sh.team, 1);
+  ASSERT_EQ(sh.rows.size(), static_cast<std::size_t>(sh.team));
+  ASSERT_EQ(sh.foreign.size(), static_cast<std::size_t>(sh.team));
+  ASSERT_EQ(sh.thread_of_block.size(), (n + kForceRows - 1) / kForceRows);
+  std::vector<int> covered(n, 0);
+  for (int t = 0; t < sh.team; ++t) {
+    std::uint32_t last_end = 0;
+    for (const ForceShares::Rows& r : sh.rows[static_cast<std::size_t>(t)]) {
+      EXPECT_LT(r.begin, r.end);
+      EXPECT_GE(r.begin, last_end);
+      last_end = r.end;
+      for (std::uint32_t i = r.begin; i < r.end && i < n; ++i) {
+        ++covered[i];
+        EXPECT_TRUE(sh.mine(i, t)) << i;
+      }
+    }
+    std::vector<std::uint32_t> expected;
+    for (std::size_t k = 0; k < list.entries(); ++k)
+      if (sh.mine(list.indices()[k], t) && !sh.mine(list.owners()[k], t)) expected.push_back(static_cast<std::uint32_t>(k));
+    EXPECT_EQ(sh.foreign[static_cast<std::size_t>(t)], expected) << "thread " << t;
+  }
+  EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), static_cast<std::ptrdiff_t>(n));
 }
 
 // The list has no self entries or duplicates; a full list is symmetric; a half list holds each
-// pair in one row only and its transposed index lists every entry once, under its partner,
-// owners ascending.
+// pair in one row only, and its force shares are well formed.
 void expect_well_formed(const NeighborList& list) {
-  std::size_t partner_entries = 0;
   ASSERT_EQ(list.owners().size(), list.entries());
   for (std::uint32_t i = 0; i < list.particle_count(); ++i) {
     for (std::uint32_t k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k) EXPECT_EQ(list.owners()[k], i);
@@ -63,19 +86,8 @@ void expect_well_formed(const NeighborList& list) {
         EXPECT_FALSE(in_row(list, j, i)) << i << "-" << j << " listed twice";
       }
     }
-    const auto partners = list.partners(i);
-    partner_entries += partners.size();
-    for (std::size_t m = 0; m < partners.size(); ++m) {
-      const std::uint32_t k = partners[m], owner = list.owners()[k];
-      EXPECT_EQ(list.indices()[k], i);
-      EXPECT_GE(k, list.offsets()[owner]);
-      EXPECT_LT(k, list.offsets()[owner + 1]);
-      if (m > 0) {
-        EXPECT_LT(list.owners()[partners[m - 1]], owner);
-      }
-    }
   }
-  EXPECT_EQ(partner_entries, list.kind() == ListKind::half ? list.entries() : 0u);
+  expect_shares_well_formed(list);
 }
 
 TrajectoryStats run_against_brute_force(System& sys, std::size_t steps, std::size_t every,
@@ -365,8 +377,9 @@ TEST_P(ListKinds, MeasuresFromTheFloatCopyAndListsBySpeciesLargestRadius) {
 
 TEST(NeighborList, HoldsAtMostAnEighthMoreThanItsEntriesAfterTheListGrows) {
   // std::vector's growth doubles: a list that outgrew its capacity by a few entries would hold
-  // twice the memory it needs from then on. The list, its transposed index and the grids hold
-  // their size plus at most an eighth, and no copy of the positions besides the grids' floats.
+  // twice the memory it needs from then on. The list (offsets, entries and owners) and the grids
+  // hold their size plus at most an eighth, and no copy of the positions besides the grids'
+  // floats; the force shares of a team of one hold a thread per block.
   const PeriodicBox box = PeriodicBox::cube(16.0);
   Random rng(3);
   const ParticleState st = test::random_scene(rng, box, {{0, 0.5, 3000}, {1, 0.25, 2000}}, 0.0, 0.0);
@@ -380,10 +393,13 @@ TEST(NeighborList, HoldsAtMostAnEighthMoreThanItsEntriesAfterTheListGrows) {
   omp_set_num_threads(saved_threads);
   const std::size_t n = st.size(), e = list.entries();
   ASSERT_GT(e, small + small / 10);
-  const std::size_t exact = (2 * (n + 1) + 3 * e) * sizeof(std::uint32_t) + 16 * n;  // offsets, rows, packed copy
+  ASSERT_EQ(list.force_shares().team, 1);
+  const std::size_t shares = list.force_shares().memory_bytes();
+  EXPECT_LE(shares, n / 16 + 256);  // 2 bytes per block of 64 rows, and the vectors' own
+  const std::size_t exact = ((n + 1) + 2 * e) * sizeof(std::uint32_t) + 16 * n + shares;  // offsets, rows, packed copy
   const std::size_t cells = 2 * n + 2;  // a grid has at most about one cell per member
   EXPECT_GE(list.memory_bytes(), exact);
-  EXPECT_LE(list.memory_bytes(), exact + (3 * e / 8 + 3) * sizeof(std::uint32_t) + cells * sizeof(std::uint32_t));
+  EXPECT_LE(list.memory_bytes(), exact + (2 * e / 8 + 2) * sizeof(std::uint32_t) + cells * sizeof(std::uint32_t));
 }
 
 INSTANTIATE_TEST_SUITE_P(FullAndHalf, ListKinds, ::testing::Values(ListKind::full, ListKind::half),

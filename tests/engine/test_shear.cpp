@@ -131,8 +131,8 @@ TEST(Shear, SystemSlidingPairBuildsSpringToCapWithTorque) {
 
 TEST(Shear, MemoryCountsWhatTheStepperKeepsBetweenSteps) {
   // System::memory_bytes is what `vem bench` reports per particle. Besides the particle arrays and
-  // the list it must count the stepper's per-entry state: the half list's pair scales (one double
-  // per entry) when frictionless, the shear springs (one Vec3 per entry) when frictional.
+  // the list it must count the stepper's per-entry state when frictional: the shear springs (one
+  // Vec3 per entry). Frictionless, the stepper keeps nothing per entry (one pass: no pair scales).
   const std::vector<Species> sp = {{"a", 1000.0, 2e5, 1e5, 0.0}, {"b", 2000.0, 1e5, 5e4, 0.0}};
   auto cfg = make_config(sp, PeriodicBox::cube(6.0), 0.2, DampingKind::local, 0.7, 0.3);
   Random rng(8);
@@ -143,7 +143,8 @@ TEST(Shear, MemoryCountsWhatTheStepperKeepsBetweenSteps) {
     sys.advance(20);
     ASSERT_EQ(sys.neighbors().kind(), ListKind::half);
     const std::size_t particles = n * (3 * sizeof(Vec3) + 2 * sizeof(double) + 1);
-    EXPECT_GE(sys.memory_bytes(), particles + sys.neighbors().memory_bytes() + sys.neighbors().entries() * sizeof(double));
+    EXPECT_GE(sys.memory_bytes(), particles + sys.neighbors().memory_bytes());
+    EXPECT_LT(sys.memory_bytes(), particles + sys.neighbors().memory_bytes() + sys.neighbors().entries() * sizeof(double));
   }
   cfg.species[0].mu = 0.5;
   System sys(cfg, st);

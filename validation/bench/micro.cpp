@@ -68,9 +68,8 @@ void BM_ForceKernel(benchmark::State& state) {
   NeighborList list(sys.config().skin, list_kind(state.range(2)));
   list.build(st, sys.box());
   StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
-  std::vector<double> pair_scale;
   for (auto _ : state) {
-    compute_forces(ctx, NoShear{}, pair_scale);
+    compute_forces(ctx, NoShear{});
     benchmark::DoNotOptimize(st.force.data());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));

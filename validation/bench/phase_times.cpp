@@ -48,8 +48,7 @@ PhaseTimes time_phases(const vem::dem::System& sys, int repeats) {
   const std::size_t n = st.size();
   PhaseTimes t;
   t.build_ns = fastest_ns(repeats, n, [&] { list.build(st, sys.box()); });
-  std::vector<double> pair_scale;
-  t.forces_ns = fastest_ns(repeats, n, [&] { compute_forces(ctx, NoShear{}, pair_scale); });
+  t.forces_ns = fastest_ns(repeats, n, [&] { compute_forces(ctx, NoShear{}); });
   double worst = 0.0;
   t.measure_ns = fastest_ns(repeats, n, [&] { worst = std::max(worst, list.displacement(st, sys.box()).worst); });
   if (!(worst < std::numeric_limits<double>::infinity())) throw std::logic_error("time_phases: the list was not built");

@@ -2,8 +2,8 @@
 // Where one step's time goes in a given state: each part of a frictionless step timed on its
 // own, on a copy of the system's state and with the threads the caller set, through the very
 // kernels the stepper calls:
-//   build    NeighborList::build (one rebuild of the half list and its transposed index);
-//   forces   compute_forces (both passes);
+//   build    NeighborList::build (one rebuild of the half list and its force shares);
+//   forces   compute_forces (the pair pass);
 //   update   integrate with the system's damping (leapfrog, kinetic energy, largest speed);
 //   measure  NeighborList::displacement (one measurement of the rebuild rule).
 // Each is run `repeats` times and its fastest run kept: on a shared machine the fastest is the

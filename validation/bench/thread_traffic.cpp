@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "dem/force_kernel.hpp"
+#include "dem/neighbor_list.hpp"
 #include "dem/parallel.hpp"
 
 namespace vem::bench {
@@ -66,21 +66,16 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   if (threads < 1 || threads > 32) throw std::invalid_argument("thread_traffic: threads must be 1 - 32");
   const std::size_t n = sys.state().size();
   if (list.particle_count() != n) throw std::invalid_argument("thread_traffic: the list was not built for these particles");
-  // The engine's own split of each pass (force_kernel.hpp, parallel.hpp).
-  constexpr std::size_t kRows = vem::dem::kForceRows;
-  auto cost_of = [n](const std::vector<std::uint32_t>& first) { return vem::dem::force_cost_before(first, n); };
-  const long long force_min = vem::dem::kForceMinBlocks;
-  const std::vector<int> pass1 = block_threads(n, kRows, cost_of(list.offsets()), list.runs(), force_min, threads);
-  const std::vector<int> pass2 = block_threads(n, kRows, cost_of(list.partner_offsets()), list.runs(), force_min, threads);
+  // The engine's own split of each pass (neighbor_list.hpp's ForceShares, parallel.hpp).
+  vem::dem::ForceShares shares;
+  vem::dem::share_force_rows(list.offsets(), list.indices(), list.owners(), list.runs(), threads, shares);
   const std::vector<int> update = block_threads(n, vem::dem::kReductionBlock, vem::dem::reduction_cost_before, list.runs(),
                                                 vem::dem::reduction_min_blocks(n), threads);
-  auto p1 = [&](std::size_t i) { return pass1[i / kRows]; };
-  auto p2 = [&](std::size_t j) { return pass2[j / kRows]; };
+  auto fp = [&](std::size_t i) { return static_cast<int>(shares.thread_of_block[i / vem::dem::kForceRows]); };
   auto up = [&](std::size_t i) { return update[i / vem::dem::kReductionBlock]; };
 
   const std::size_t vec3 = sizeof(vem::dem::Vec3);
-  Lines position((n * vec3 + kLine - 1) / kLine), force((n * vec3 + kLine - 1) / kLine),
-      scale((list.entries() * sizeof(double) + kLine - 1) / kLine);
+  Lines position((n * vec3 + kLine - 1) / kLine), force((n * vec3 + kLine - 1) / kLine);
   // Every line a Vec3 element covers (24 bytes can straddle two).
   auto each_line = [&](std::size_t i, auto&& f) {
     for (std::size_t l = i * vec3 / kLine; l <= (i * vec3 + vec3 - 1) / kLine; ++l) f(l);
@@ -88,13 +83,10 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   const auto& offsets = list.offsets();
   const auto& indices = list.indices();
   const auto& owners = list.owners();
-  const auto& first = list.partner_offsets();
-  const auto& partners = list.partner_entries();
   for (int step = 0; step < 2; ++step) {
     if (step == 1) {
       position.reset_count();
       force.reset_count();
-      scale.reset_count();
     }
     for (int t = 0; t < threads; ++t)  // update
       for (std::size_t i = 0; i < n; ++i)
@@ -102,35 +94,30 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
           each_line(i, [&](std::size_t l) { force.read(l, t); });
           each_line(i, [&](std::size_t l) { position.write(l, t); });
         }
-    for (int t = 0; t < threads; ++t)  // pass 1
-      for (std::size_t i = 0; i < n; ++i)
-        if (p1(i) == t) {
+    const int team = shares.team;
+    for (int t = 0; t < team; ++t) {  // forces
+      auto entry = [&](std::uint32_t k) {
+        const std::uint32_t i = owners[k], j = indices[k];
+        each_line(i, [&](std::size_t l) { position.read(l, t); });
+        each_line(j, [&](std::size_t l) { position.read(l, t); });
+        if (fp(j) == t) each_line(j, [&](std::size_t l) { force.read(l, t); force.write(l, t); });
+      };
+      for (const auto& r : shares.rows[static_cast<std::size_t>(t)])
+        for (std::size_t i = r.begin; i < r.end; ++i) {
           each_line(i, [&](std::size_t l) { force.write(l, t); });
-          for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-            each_line(i, [&](std::size_t l) { position.read(l, t); });
-            each_line(indices[k], [&](std::size_t l) { position.read(l, t); });
-            scale.write(k * sizeof(double) / kLine, t);
-          }
+          for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) entry(k);
         }
-    for (int t = 0; t < threads; ++t)  // pass 2
-      for (std::size_t j = 0; j < n; ++j)
-        if (p2(j) == t)
-          for (std::uint32_t m = first[j]; m < first[j + 1]; ++m) {
-            const std::uint32_t k = partners[m];
-            scale.read(k * sizeof(double) / kLine, t);
-            each_line(owners[k], [&](std::size_t l) { position.read(l, t); });
-            each_line(j, [&](std::size_t l) { position.read(l, t); });
-            each_line(j, [&](std::size_t l) { force.read(l, t); force.write(l, t); });
-          }
+      for (std::uint32_t k : shares.foreign[static_cast<std::size_t>(t)]) entry(k);
+    }
   }
   ThreadTraffic out;
   out.threads = threads;
   out.particles = n;
   out.entries = list.entries();
-  for (std::size_t k = 0; k < list.entries(); ++k) out.entries_across += p1(owners[k]) != up(indices[k]);
+  for (std::size_t k = 0; k < list.entries(); ++k) out.entries_across += fp(owners[k]) != up(indices[k]);
+  for (const auto& f : shares.foreign) out.entries_twice += f.size();
   out.position_lines = position.moves();
   out.force_lines = force.moves();
-  out.scale_lines = scale.moves();
   return out;
 }
 

@@ -2,12 +2,11 @@
 // The cache lines one step hands from one thread to another, counted on a model of the step.
 //
 // Each threaded pass of a frictionless step gives every block of particles to one thread (the
-// engine's own split: parallel_for_blocks with the passes' costs and species runs):
-//   update (blocks of 1024):        reads F_i; writes x_i, v_i;
-//   pass 1 (rows, blocks of 64):    reads x_i and x_j of row i's entries; writes F_i and the
-//                                   entries' scales;
-//   pass 2 (partners, blocks of 64): reads the scale, x_owner and x_j of each entry holding j;
-//                                   reads and writes F_j.
+// engine's own split: parallel_for_blocks for the update, the list's ForceShares for the forces):
+//   update (blocks of 1024):       reads F_i; writes x_i, v_i;
+//   forces (rows, blocks of 64):   reads x_i and x_j of each entry of its rows and of each foreign
+//                                  entry (another thread's row, its partner); writes F of its own
+//                                  particles only.
 // A line moves between cores when a thread reads a line another thread wrote since this
 // thread last held it, or writes a line another thread holds. The model replays the passes in
 // this order (thread by thread within a pass) over two steps and counts the second step's moves;
@@ -26,9 +25,11 @@ struct ThreadTraffic {
   std::size_t entries = 0;
   // Entries whose row (pass 1) and partner (the update of x_j) are on different threads.
   std::size_t entries_across = 0;
+  // Entries that two threads evaluate (ForceShares' foreign entries).
+  std::size_t entries_twice = 0;
   // Lines moved in one step, by array.
-  std::size_t position_lines = 0, force_lines = 0, scale_lines = 0;
-  std::size_t lines() const { return position_lines + force_lines + scale_lines; }
+  std::size_t position_lines = 0, force_lines = 0;
+  std::size_t lines() const { return position_lines + force_lines; }
 };
 
 // The model above for the system's current list and particle order, on `threads` threads

@@ -265,7 +265,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
     md << "\nWhere the step's time goes: each part timed on its own on the same state (validation/bench/phase_times.hpp; "
           "the fastest of 20 calls, ns per particle), the build and the rule's measurement weighted by how often the "
           "timed runs did them; the sum against the timed step (1 / the median above):\n\n"
-       << "| state | damping | threads | forces (both passes) | update | one build | builds / step | builds, per step | "
+       << "| state | damping | threads | forces (the pair pass) | update | one build | builds / step | builds, per step | "
           "one measurement | measurements, per step | build share | sum, ns per particle-step | sum / timed step |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
        << phases.str();
@@ -281,7 +281,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
       if (sys.neighbors().kind() != vem::dem::ListKind::half) continue;  // the model is the half list's
       const vem::bench::ThreadTraffic t = vem::bench::thread_traffic(sys, threads);
       std::snprintf(line, sizeof line, "| %s | %d | %zu | %zu | %zu | %zu | %zu | %zu | %zu |\n", name.c_str(), threads,
-                    t.particles, t.entries, t.entries_across, t.position_lines, t.force_lines, t.scale_lines, t.lines());
+                    t.particles, t.entries, t.entries_across, t.entries_twice, t.position_lines, t.force_lines, t.lines());
       traffic << line;
     }
   }
@@ -289,8 +289,8 @@ int run(const BenchArgs& a, const std::string& command_line) {
     md << "\nCache lines one step hands between the cores, on the model of validation/bench/thread_traffic.hpp "
           "(each pass's split of the particles replayed; a line moves when a thread reads a line the other wrote, "
           "or writes one the other holds):\n\n"
-       << "| state | threads | particles | list entries | entries across the threads | position lines | force lines | "
-          "scale lines | lines per step |\n|---|---|---|---|---|---|---|---|---|\n"
+       << "| state | threads | particles | list entries | entries across the threads | entries evaluated twice | "
+          "position lines | force lines | lines per step |\n|---|---|---|---|---|---|---|---|---|\n"
        << traffic.str();
   std::cout << md.str();
   std::filesystem::create_directories(a.out);
