@@ -323,13 +323,22 @@ class Runner {
     const std::size_t ns = system_->pairs().species_count();
     const double ss_overlap = per_pair.size() > kStructural * ns + kStructural
                                   ? per_pair[kStructural * ns + kStructural] : last.summary.max_overlap;
-    if (m > 0 && (last.cap_hit || last.stop == "balanced") && ss_overlap > tol) {
+    // At the cap a structure still cooling as a gas (local damping does not slow free flight) can
+    // be caught mid-collision: a structural overlap above tol_delta that stores next to no energy.
+    // It is stressed only if the stored elastic energy is also above what the "quiet" rule
+    // accepts (one contact at tol_delta per particle); a jammed structure stores far more.
+    const double stored = vem::dem::relaxation_metrics(*system_).strain_energy;
+    const double quiet = quiet_energy(*system_, s_.growth.relaxation, r_s_, s_.structural.material.k_n);
+    const bool stressed = ss_overlap > tol && (last.stop == "balanced" || stored > quiet);
+    if (m > 0 && (last.cap_hit || last.stop == "balanced") && stressed) {
       std::ostringstream msg;
       msg << "the structure is still stressed after growth: the last growth relaxation ended by "
           << (last.cap_hit ? "its cap (/growth/relaxation/cap)" : "force balance with overlaps left")
           << ", largest overlap " << ss_overlap / r_s_ << " r_S between structural particles (of any pair "
           << last.summary.max_overlap / r_s_ << " r_S; /growth/relaxation/tol_delta = "
-          << s_.growth.relaxation.tol_delta << "), unbalanced-force ratio " << last.summary.unbalanced_force_ratio
+          << s_.growth.relaxation.tol_delta << "), stored elastic energy " << stored / quiet
+          << " times the quiet level (one contact at tol_delta per particle), unbalanced-force ratio "
+          << last.summary.unbalanced_force_ratio
           << "; Phi_S " << s_.structural.volume_fraction
           << " may be above what growth without friction can reach, or /growth/relaxation/cap is too short";
       throw RunFailure(msg.str());

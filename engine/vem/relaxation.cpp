@@ -25,8 +25,7 @@ RelaxationOutcome relax(vem::dem::System& system, const RelaxationSpec& spec, do
     const std::uint64_t cap = std::max<std::uint64_t>(1, steps_for(spec.cap, t0, dt));
     // "quiet": the mean strain plus kinetic energy per particle is below the elastic energy of one
     // contact at tol_delta (a gas that cold has collision overlaps of order tol_delta r_S).
-    const double quiet_energy = static_cast<double>(system.state().size()) * 0.5 * k_ns *
-                                (spec.tol_delta * r_s) * (spec.tol_delta * r_s);
+    const double quiet = quiet_energy(system, spec, r_s, k_ns);
     for (;;) {
       if (out.steps >= min_steps) {
         const auto m = vem::dem::relaxation_metrics(system);
@@ -38,7 +37,7 @@ RelaxationOutcome relax(vem::dem::System& system, const RelaxationSpec& spec, do
           out.stop = "balanced";
           break;
         }
-        if (m.strain_energy + system.kinetic_energy() <= quiet_energy) {
+        if (m.strain_energy + system.kinetic_energy() <= quiet) {
           out.stop = "quiet";
           break;
         }
@@ -56,6 +55,10 @@ RelaxationOutcome relax(vem::dem::System& system, const RelaxationSpec& spec, do
   out.summary = vem::dem::summarize_contacts(system);
   out.t0_spent = static_cast<double>(out.steps) * dt / t0;
   return out;
+}
+
+double quiet_energy(const vem::dem::System& system, const RelaxationSpec& spec, double r_s, double k_ns) {
+  return static_cast<double>(system.state().size()) * 0.5 * k_ns * (spec.tol_delta * r_s) * (spec.tol_delta * r_s);
 }
 
 }  // namespace vem::protocol

@@ -31,4 +31,7 @@ struct RelaxationOutcome {
 RelaxationOutcome relax(vem::dem::System& system, const RelaxationSpec& spec, double t0,
                         double r_s, double k_ns);
 
+// The "quiet" rule's energy, J: N k_nS (tol_delta r_S)^2 / 2 for the system's N particles.
+double quiet_energy(const vem::dem::System& system, const RelaxationSpec& spec, double r_s, double k_ns);
+
 }  // namespace vem::protocol

@@ -14,18 +14,16 @@ TEST(GrowthCheck, EngulfedSoftVoidsDoNotMakeTheStructureStressed) {
   // at every pair (largest overlap 0.013 r_S, unbalanced-force ratio 1). Whether a void ends up
   // engulfed depends on the trajectory, so three seeds run: every one must pass growth, and at
   // least one must show the engulfed case (a void overlap above tol_delta), or the test proves
-  // nothing. (With the half-stencil list build, seeds 2 and 3 engulf and seed 1 does not.)
-  // The growth relaxation's cap is 1e4 t0, twice the default: at K_n 1e-4 the structure's
-  // relaxation ends near the default cap, so that whether it is reached moves with the last bits
-  // of the forces (seeds 1 - 9 at 5000 t0: every one passed with the force pass of 028b6a4; seeds
-  // 1 and 3 ended stressed, S-S overlap 1.4 - 1.7e-4 r_S, with the one-pass sums that followed).
-  // This test is about the check, not the cap.
+  // nothing. (With the one-pass forces of eef4340 all three engulf: largest overlaps 0.012 -
+  // 0.022 r_S, a void's.)
+  // Seeds 1 and 3 also end growth by its cap, local damping leaving a gas that has not cooled, with
+  // a collision in progress (S-S overlap 1.4 - 1.7e-4 r_S, above tol_delta 1e-4) that stores less
+  // than the quiet level: the check passes them (refused before the check weighed the energy).
   int engulfed = 0;
   for (const int seed : {1, 2, 3}) {
     const nlohmann::json j = {{"structural", {{"count", 400}, {"volume_fraction", 0.4}, {"k_n", 1e3}, {"k_s", 1e-2}}},
                               {"voids", {{"count", 200}, {"k_n", 0.1}, {"k_s", 1e-5}}},
                               {"expansion", {{"q_max", 0.011}, {"relaxation", {{"mode", "fixed"}, {"length", 10}}}}},
-                              {"growth", {{"relaxation", {{"cap", 1e4}}}}},
                               {"record", {{"positions", false}, {"snapshots", {{"at_inflection", false}}}}},
                               {"seed", seed}};
     const Scene s = parse_scene(j, "engulfed.json").scene;
