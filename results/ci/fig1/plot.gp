@@ -6,8 +6,8 @@ set key top left
 set grid
 set xlabel 'q = r_V / r_S'
 set ylabel 'CN'
-set arrow from 1.23515, graph 0 to 1.23515, graph 1 nohead dt 2 lc rgb 'gray40'
-set label 'q_i = 1.24' at 1.23515, graph 0.95 offset 1,0
+set arrow from 1.23741, graph 0 to 1.23741, graph 1 nohead dt 2 lc rgb 'gray40'
+set label 'q_i = 1.24' at 1.23741, graph 0.95 offset 1,0
 plot 'curve.csv' using 1:5 with lines lw 1 lc rgb '#a0a0c0' title 'seeds', 'curve.csv' using 1:6 with lines lw 1 lc rgb '#a0a0c0' title '', 'curve.csv' using 1:7 with lines lw 1 lc rgb '#a0a0c0' title '', 'curve.csv' using 1:2 with lines lw 3 lc rgb '#1f3fbf' title 'mean of 3 seeds'
 set terminal pngcairo size 900,600 enhanced
 set output 'plot.png'

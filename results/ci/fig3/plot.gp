@@ -6,7 +6,7 @@ set key top left
 set grid
 set xlabel 'q_i'
 set ylabel 'CN_i'
-plot 'inflection.csv' using 6:8:7:9 with xyerrorbars pt 7 title 'reproduced', 0.387443*x**2 + 2.57266 title 'fit: 0.387 q_i^2 + 2.57', 5.6*x**2 + 2.57266 dt 2 title 'Eq. 10: 5.6 q_i^2 + K'
+plot 'inflection.csv' using 6:8:7:9 with xyerrorbars pt 7 title 'reproduced', 0.369073*x**2 + 2.57802 title 'fit: 0.369 q_i^2 + 2.58', 5.6*x**2 + 2.57802 dt 2 title 'Eq. 10: 5.6 q_i^2 + K'
 set terminal pngcairo size 900,600 enhanced
 set output 'plot.png'
 replot
