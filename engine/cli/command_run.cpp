@@ -105,6 +105,10 @@ int run(const RunArgs& a, const std::string& command_line) {
     }
     std::printf("  %llu steps, wall time %s, %d thread%s%s\n", static_cast<unsigned long long>(res.total_steps),
                 duration(res.wall_time).c_str(), threads, threads == 1 ? "" : "s", res.resumed ? ", resumed" : "");
+    if (res.list_builds > 0)
+      std::printf("  %llu neighbour-list builds in %llu steps (one per %.1f steps)\n",
+                  static_cast<unsigned long long>(res.list_builds), static_cast<unsigned long long>(res.invocation_steps),
+                  static_cast<double>(res.invocation_steps) / static_cast<double>(res.list_builds));
     return 0;
   } catch (const vem::protocol::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -137,16 +137,9 @@ class StepperImpl final : public Stepper {
 
 template <class Shear>
 std::unique_ptr<Stepper> with_damping(const DampingSpec& d) {
-  switch (d.kind) {
-    case DampingKind::none: return std::make_unique<StepperImpl<Shear, NoDamping>>(NoDamping{});
-    case DampingKind::local:
-      return std::make_unique<StepperImpl<Shear, LocalDamping>>(LocalDamping{d.coefficient});
-    case DampingKind::viscous:
-      return std::make_unique<StepperImpl<Shear, ViscousDamping>>(
-          ViscousDamping{2.0 * d.coefficient / d.t0});
-    case DampingKind::fire: break;  // make_stepper's own case
-  }
-  throw EngineError("unknown damping kind");
+  return with_damping_policy<std::unique_ptr<Stepper>>(d, [](auto policy) -> std::unique_ptr<Stepper> {
+    return std::make_unique<StepperImpl<Shear, decltype(policy)>>(policy);
+  });
 }
 
 }  // namespace

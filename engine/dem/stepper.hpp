@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "damping.hpp"
+#include "errors.hpp"
 #include "step_context.hpp"
 
 namespace vem::dem {
@@ -74,5 +76,20 @@ class Stepper {
 };
 
 std::unique_ptr<Stepper> make_stepper(bool frictional, const DampingSpec& damping);
+
+// f(policy) for the update's damping policy the spec names: NoDamping, LocalDamping{d} or
+// ViscousDamping{2 zeta / t0}, returned as R. The one place a spec becomes a policy (the stepper
+// and vem bench's timing of the update). FIRE is no policy of the update: it throws, as do
+// unknown kinds.
+template <class R, class F>
+R with_damping_policy(const DampingSpec& d, F&& f) {
+  switch (d.kind) {
+    case DampingKind::none: return f(NoDamping{});
+    case DampingKind::local: return f(LocalDamping{d.coefficient});
+    case DampingKind::viscous: return f(ViscousDamping{2.0 * d.coefficient / d.t0});
+    case DampingKind::fire: break;
+  }
+  throw EngineError("with_damping_policy: damping must be none, local or viscous (got " + to_string(d.kind) + ")");
+}
 
 }  // namespace vem::dem

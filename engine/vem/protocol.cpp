@@ -359,6 +359,7 @@ class Runner {
       st2.velocity.resize(c.size(), Vec3{});
       const double time = system_->time();
       const auto steps = system_->step_count();
+      builds_retired_ += system_->neighbors().builds();
       system_ = std::make_unique<vem::dem::System>(cfg, std::move(st2));
       system_->restore_clock(time, steps, 0.0);
     }
@@ -381,6 +382,7 @@ class Runner {
     st.angular_velocity = c.state.angular_velocity;
     system_ = std::make_unique<vem::dem::System>(engine_config(s_), std::move(st));
     system_->restore_clock(c.time, c.steps, c.kinetic_energy);
+    invocation_first_step_ = c.steps;
     system_->import_springs(c.springs);
     // The curve up to the checkpoint: the first curve_rows rows of curve.csv (what was appended
     // after it is dropped and recomputed identically).
@@ -658,6 +660,9 @@ class Runner {
     j["end_time"] = status == "finished" ? iso_now() : "";
     j["wall_time_s"] = wall();
     j["total_steps"] = system_ ? system_->step_count() : 0;
+    j["list_builds"] = {{"count", list_builds()},
+                        {"steps", system_ ? system_->step_count() - invocation_first_step_ : 0},
+                        {"note", "neighbour-list builds in this invocation's steps (a resume counts from its checkpoint)"}};
     j["resumed"] = resumed_;
     j["warnings"] = opt_.warnings;
     if (system_) {
@@ -697,6 +702,8 @@ class Runner {
     res.stop_reason = stop_reason_;
     res.wall_time = wall();
     res.total_steps = system_->step_count();
+    res.invocation_steps = system_->step_count() - invocation_first_step_;
+    res.list_builds = list_builds();
     res.resumed = resumed_;
     return res;
   }
@@ -746,6 +753,10 @@ class Runner {
   int energy_passed_at_ = -1;
   std::uint64_t steps_at_start_ = 0;
   bool resumed_ = false;
+  // Neighbour-list builds of the systems this invocation replaced (growth's, before the voids).
+  std::uint64_t builds_retired_ = 0;
+  std::uint64_t invocation_first_step_ = 0;  // the checkpoint's step count on a resume, else 0
+  std::uint64_t list_builds() const { return builds_retired_ + (system_ ? system_->neighbors().builds() : 0); }
   std::string stop_reason_;
   InflectionEstimate inflection_;
 };

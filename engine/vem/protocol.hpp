@@ -54,6 +54,9 @@ struct RunResult {
   std::string stop_reason;
   double wall_time = 0.0;  // s, cumulative over resumes
   std::uint64_t total_steps = 0;
+  // This invocation's steps and neighbour-list builds (a resume counts from its checkpoint):
+  // how often a real run rebuilds.
+  std::uint64_t invocation_steps = 0, list_builds = 0;
   bool resumed = false;
 };
 

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "protocol.hpp"
 #include "scene_json.hpp"
@@ -108,4 +109,15 @@ TEST(EndToEnd, DeterministicAndIndependentOfThreadCount) {
     ASSERT_EQ(strip(a.curve[k]), strip(b.curve[k])) << "row " << k;
     ASSERT_EQ(strip(b.curve[k]), strip(c.curve[k])) << "row " << k;
   }
+  // The same trajectory rebuilds its list on the same steps: the counts agree, and run.json
+  // writes what the run returned (the list is built at least once, at most once a step).
+  EXPECT_EQ(a.list_builds, b.list_builds);
+  EXPECT_EQ(b.list_builds, c.list_builds);
+  EXPECT_GT(a.list_builds, a.curve.size() / 10);
+  EXPECT_LE(a.list_builds, a.invocation_steps);
+  EXPECT_EQ(a.invocation_steps, a.total_steps);  // not resumed
+  std::ifstream in(::testing::TempDir() + "/e2e_det1/run.json");
+  const nlohmann::json run = nlohmann::json::parse(in);
+  EXPECT_EQ(run.at("list_builds").at("count").get<std::uint64_t>(), a.list_builds);
+  EXPECT_EQ(run.at("list_builds").at("steps").get<std::uint64_t>(), a.invocation_steps);
 }

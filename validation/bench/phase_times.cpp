@@ -53,13 +53,10 @@ PhaseTimes time_phases(const vem::dem::System& sys, int repeats) {
   t.measure_ns = fastest_ns(repeats, n, [&] { worst = std::max(worst, list.displacement(st, sys.box()).worst); });
   if (!(worst < std::numeric_limits<double>::infinity())) throw std::logic_error("time_phases: the list was not built");
   // Last: the update moves the copy (by `repeats` steps of the forces above).
-  const DampingSpec& d = sys.config().damping;
-  switch (d.kind) {
-    case DampingKind::none: t.update_ns = update_ns(ctx, NoDamping{}, repeats); break;
-    case DampingKind::local: t.update_ns = update_ns(ctx, LocalDamping{d.coefficient}, repeats); break;
-    case DampingKind::viscous: t.update_ns = update_ns(ctx, ViscousDamping{2.0 * d.coefficient / d.t0}, repeats); break;
-    default: throw std::invalid_argument("time_phases: damping must be none, local or viscous");
-  }
+  if (sys.config().damping.kind == DampingKind::fire)
+    throw std::invalid_argument("time_phases: damping must be none, local or viscous");
+  t.update_ns = with_damping_policy<double>(sys.config().damping,
+                                            [&](const auto& policy) { return update_ns(ctx, policy, repeats); });
   return t;
 }
 
