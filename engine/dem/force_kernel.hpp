@@ -143,6 +143,9 @@ inline void half_share(StepContext& ctx, const ForceShares& shares, int t) {
   const PairArrays a(ctx);
   const PeriodicBox box = ctx.box;
   ContactBuffer buf;
+  // A row of its stretches is its own; the row of a foreign entry never is, its partner always.
+  const auto self = [](std::uint32_t p) { return p; };
+  const auto elsewhere = [](std::uint32_t) { return kElsewhere; };
   const auto mine = [&shares, t](std::uint32_t p) { return shares.mine(p, t) ? p : kElsewhere; };
   const auto& rows = shares.rows[static_cast<std::size_t>(t)];
   for (const ForceShares::Rows& r : rows)
@@ -150,11 +153,11 @@ inline void half_share(StepContext& ctx, const ForceShares& shares, int t) {
   const auto& foreign = shares.foreign[static_cast<std::size_t>(t)];
   std::size_t f = 0;
   auto foreign_before = [&](std::uint32_t k_end) {
-    for (; f < foreign.size() && foreign[f] < k_end; ++f) walk<true, true>(a, box, foreign[f], foreign[f] + 1, buf, mine, mine);
+    for (; f < foreign.size() && foreign[f] < k_end; ++f) walk<true, true>(a, box, foreign[f], foreign[f] + 1, buf, elsewhere, self);
   };
   for (const ForceShares::Rows& r : rows) {
     foreign_before(a.offsets[r.begin]);
-    walk<true, true>(a, box, a.offsets[r.begin], a.offsets[r.end], buf, mine, mine);
+    walk<true, true>(a, box, a.offsets[r.begin], a.offsets[r.end], buf, self, mine);
   }
   foreign_before(kElsewhere);
   buf.flush<true, true>(a.force);

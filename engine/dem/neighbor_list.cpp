@@ -275,9 +275,7 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
     for (std::size_t i = 0; i < n; ++i)
       std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
   }
-  const std::size_t blocks = (n + kForceRows - 1) / kForceRows;
-  const int force_team = kind_ == ListKind::half && static_cast<long long>(blocks) >= kForceMinBlocks ? team_size_now() : 1;
-  share_force_rows(offsets_, indices_, owners_, runs_, force_team, shares_);
+  share_force_rows(offsets_, indices_, owners_, runs_, kind_ == ListKind::half ? team_size_now() : 1, shares_);
   ++builds_;
 }
 
