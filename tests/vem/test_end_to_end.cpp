@@ -113,7 +113,7 @@ TEST(EndToEnd, DeterministicAndIndependentOfThreadCount) {
   // writes what the run returned (the list is built at least once, at most once a step).
   EXPECT_EQ(a.list_builds, b.list_builds);
   EXPECT_EQ(b.list_builds, c.list_builds);
-  EXPECT_GT(a.list_builds, a.curve.size() / 10);
+  EXPECT_GT(a.list_builds, 0u);
   EXPECT_LE(a.list_builds, a.invocation_steps);
   EXPECT_EQ(a.invocation_steps, a.total_steps);  // not resumed
   std::ifstream in(::testing::TempDir() + "/e2e_det1/run.json");

@@ -19,7 +19,7 @@ TEST(GrowthCheck, EngulfedSoftVoidsDoNotMakeTheStructureStressed) {
   // Seeds 1 and 3 also end growth by its cap, local damping leaving a gas that has not cooled, with
   // a collision in progress (S-S overlap 1.4 - 1.7e-4 r_S, above tol_delta 1e-4) that stores less
   // than the quiet level: the check passes them (refused before the check weighed the energy).
-  int engulfed = 0;
+  int engulfed = 0, capped = 0;
   for (const int seed : {1, 2, 3}) {
     const nlohmann::json j = {{"structural", {{"count", 400}, {"volume_fraction", 0.4}, {"k_n", 1e3}, {"k_s", 1e-2}}},
                               {"voids", {{"count", 200}, {"k_n", 0.1}, {"k_s", 1e-5}}},
@@ -34,7 +34,33 @@ TEST(GrowthCheck, EngulfedSoftVoidsDoNotMakeTheStructureStressed) {
     ASSERT_FALSE(res.curve.empty());
     const CycleRecord& grown = res.curve.front();  // the state after growth
     engulfed += grown.max_overlap_ratio > s.growth.relaxation.tol_delta;
+    capped += grown.cap_hit;
     EXPECT_EQ(res.stop_reason, "q_max reached") << "seed " << seed;
   }
   EXPECT_GT(engulfed, 0) << "no seed left a void overlap above tol_delta: not the engulfed case";
+  EXPECT_GT(capped, 0) << "no seed's growth reached its cap: the check's cap path is not exercised";
+}
+
+// The other side of the energy test: a jammed structure (Phi_S 0.70, beyond random close packing)
+// whose growth relaxation is cut by a cap of 2 t0 ends by its cap, not by force balance, with
+// overlaps that store far more than the quiet level: refused, and the message says so.
+TEST(GrowthCheck, AJammedStructureCutByTheCapIsRefused) {
+  const nlohmann::json j = {{"structural", {{"count", 300}, {"volume_fraction", 0.70}}},
+                            {"voids", {{"count", 150}}},
+                            {"growth", {{"relaxation", {{"cap", 2}, {"check_every", 1}}}}},
+                            {"expansion", {{"q_max", 0.011}}},
+                            {"record", {{"positions", false}, {"snapshots", {{"at_inflection", false}}}}},
+                            {"seed", 1}};
+  const Scene s = parse_scene(j, "jammed.json").scene;
+  RunOptions o;
+  o.dir = ::testing::TempDir() + "/growth_jammed_cap";
+  o.force = true;
+  try {
+    run_scene(s, o);
+    FAIL() << "a jammed structure passed the growth check";
+  } catch (const RunFailure& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("ended by its cap"), std::string::npos) << what;
+    EXPECT_NE(what.find("times the quiet level"), std::string::npos) << what;
+  }
 }
