@@ -6,7 +6,8 @@
 # bench's own tables) and OUT/ab.md: per code, state, damping and threads, every round's median
 # for A and B, the ratios B/A, and their median and range. Run by hand, never in the tests.
 #   bash scripts/ab-bench.sh A_VEM B_VEM ROUNDS OUT [vem bench options, e.g. --threads 1 --ranks 0]
-# Copy a binary before rebuilding (cp build/vem runs/vem-old) to keep it as A.
+# Copy a binary before rebuilding (cp build/vem runs/vem-old) to keep it as A. When both binaries
+# read --states, A prepares the states once and both time those (OUT/states.bin).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 usage="usage: bash scripts/ab-bench.sh A_VEM B_VEM ROUNDS OUT [vem bench options]"
@@ -18,6 +19,16 @@ shift 4
 for v in "$a" "$b"; do [ -x "$v" ] || { echo "not an executable: $v" >&2; exit 2; }; done
 [[ "$rounds" =~ ^[1-9][0-9]*$ ]] || { echo "ROUNDS must be a positive integer (got $rounds)" >&2; exit 2; }
 mkdir -p "$out"
+# The same states for both, when both binaries can read them (--states, since the state files):
+# A prepares them once. Otherwise each prepares its own, whose bits differ with the engine.
+states=()
+states_note="each binary prepared its own (one of them has no --states)"
+if "$a" bench --help 2>&1 | grep -q -- --states && "$b" bench --help 2>&1 | grep -q -- --states; then
+  "$a" bench "$@" --save-states "$out/states.bin" > "$out/states.log" 2>&1 ||
+    { echo "vem bench --save-states failed: $out/states.log" >&2; exit 1; }
+  states=(--states "$out/states.bin")
+  states_note="both timed the same states, prepared once by A (\`$out/states.bin\`)"
+fi
 for r in $(seq 1 "$rounds"); do
   order="a b"
   [ $((r % 2)) = 0 ] && order="b a"
@@ -26,7 +37,7 @@ for r in $(seq 1 "$rounds"); do
     [ "$which" = b ] && vem="$b"
     echo "round $r/$rounds: $which ($vem)" >&2
     mkdir -p "$out/round-$r"
-    "$vem" bench "$@" -o "$out/round-$r/$which" > "$out/round-$r/$which.log" 2>&1 ||
+    "$vem" bench "$@" "${states[@]}" -o "$out/round-$r/$which" > "$out/round-$r/$which.log" 2>&1 ||
       { echo "vem bench failed: $out/round-$r/$which.log" >&2; exit 1; }
   done
 done
@@ -38,6 +49,7 @@ done
   echo "- B: \`$b\`: $("$b" --version | head -1)"
   echo "- machine: $(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //'), $(nproc) hardware threads"
   echo "- date: $(date -u '+%Y-%m-%d %H:%M UTC')"
+  echo "- states: $states_note"
   echo "- each round: A then B (odd rounds) or B then A (even rounds); M particle-steps/s, the median of each bench's repetitions"
   echo
   echo "| code | state | damping | threads | A by round | B by round | B / A by round | median B / A | min - max |"

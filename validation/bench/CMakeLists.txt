@@ -1,6 +1,7 @@
 # validation/bench: benchmark states and timing helpers for `vem bench`.
 add_library(vem_bench STATIC
   bench_state.cpp
+  state_file.cpp
   core_round_trip.cpp
   phase_times.cpp
   thread_traffic.cpp

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "bench_state.hpp"
+#include "state_file.hpp"
 #include "core_round_trip.hpp"
 #include "phase_times.hpp"
 #include "thread_traffic.hpp"
@@ -40,6 +41,10 @@ struct BenchArgs {
   double skin = 0.0;  // LIGGGHTS; empty or no liggghts on PATH: engine only
   int tile = 1;       // the prepared states, k x k x k copies
   std::vector<std::string> newton = {"on"};  // LIGGGHTS' newton pair settings to time
+  std::string save_states;  // write the prepared states here and stop
+  std::string states_file;  // time these saved states instead of preparing them
+  // Set on the command line (not defaults): with --states they must agree with the file.
+  CLI::Option *structural_opt = nullptr, *voids_opt = nullptr, *skin_opt = nullptr;
 };
 
 struct Sample {
@@ -67,15 +72,56 @@ vem::dem::DampingKind damping_kind(const Sample& s) {
 // Steps run before the timed ones, in both codes, from the same prepared state.
 constexpr std::size_t kWarmUp = 200;
 
+// The scene and states to time: prepared here, or read from --states (whose scene must agree
+// with any --structural, --voids or --skin given).
+vem::bench::BenchStates bench_states(const BenchArgs& a) {
+  vem::bench::BenchStates s;
+  if (a.states_file.empty()) {
+    s.scene = {a.structural, a.voids, 0.4, 1, a.skin};
+    s.prepared_by = "this binary";
+    const auto scene = vem::bench::bench_scene(s.scene);
+    std::cerr << "preparing states (N_S " << a.structural << ", N_V " << a.voids << ") ...\n";
+    s.states = {{"early q 0.1", vem::bench::prepare_state(scene, 0.1)},
+                {"dense q 1.0", vem::bench::prepare_state(scene, 1.0)}};
+    return s;
+  }
+  try {
+    s = vem::bench::load_bench_states(a.states_file);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(std::string("--states: ") + e.what());
+  }
+  const auto agree = [&](const CLI::Option* opt, const std::string& name, double given, double saved) {
+    if (opt != nullptr && opt->count() > 0 && given != saved) {
+      std::ostringstream msg;
+      msg << "vem bench: " << name << " " << given << " disagrees with " << a.states_file << ", whose states were "
+          << "prepared with " << name << " " << saved << " (leave " << name << " out, or prepare new states)";
+      throw std::invalid_argument(msg.str());
+    }
+  };
+  agree(a.structural_opt, "--structural", static_cast<double>(a.structural), static_cast<double>(s.scene.structural));
+  agree(a.voids_opt, "--voids", static_cast<double>(a.voids), static_cast<double>(s.scene.voids));
+  agree(a.skin_opt, "--skin", a.skin, s.scene.skin);
+  if (s.states.empty()) throw std::invalid_argument("vem bench: " + a.states_file + " holds no state");
+  std::cerr << "states read from " << a.states_file << " (prepared by " << s.prepared_by << ")\n";
+  return s;
+}
+
 int run(const BenchArgs& a, const std::string& command_line) {
-  const auto small = vem::bench::bench_scene({a.structural, a.voids, 0.4, 1, a.skin});
-  std::cerr << "preparing states (N_S " << a.structural << ", N_V " << a.voids << ") ...\n";
-  std::map<std::string, vem::dem::ParticleState> states = {
-      {"early q 0.1", vem::bench::prepare_state(small, 0.1)},
-      {"dense q 1.0", vem::bench::prepare_state(small, 1.0)}};
+  vem::bench::BenchStates prepared = bench_states(a);
+  if (!a.save_states.empty()) {
+    prepared.prepared_by = std::string("vem ") + build_version() + " (" + build_commit() + ", engine " +
+                           build_engine_id() + ")";
+    vem::bench::save_bench_states(a.save_states, prepared);
+    std::cerr << "written " << a.save_states << " (" << prepared.states.size() << " states; nothing timed)\n";
+    return 0;
+  }
+  const vem::bench::BenchScene& bs = prepared.scene;
+  const auto small = vem::bench::bench_scene(bs);
+  std::map<std::string, vem::dem::ParticleState>& states = prepared.states;
   // Tiled: the box of k^3 times the particles at the same Phi_S is k times as wide.
   const std::int64_t copies = static_cast<std::int64_t>(a.tile) * a.tile * a.tile;
-  const auto scene = a.tile > 1 ? vem::bench::bench_scene({a.structural * copies, a.voids * copies, 0.4, 1, a.skin}) : small;
+  const auto scene =
+      a.tile > 1 ? vem::bench::bench_scene({bs.structural * copies, bs.voids * copies, bs.phi_s, bs.seed, bs.skin}) : small;
   if (a.tile > 1) {
     const auto small_box = vem::bench::bench_config(small, vem::dem::DampingKind::viscous).box;
     const auto big_box = vem::bench::bench_config(scene, vem::dem::DampingKind::viscous).box;
@@ -171,14 +217,17 @@ int run(const BenchArgs& a, const std::string& command_line) {
   md << "# Engine benchmark\n\n"
      << "- command: `" << command_line << "`\n- commit: " << build_commit() << " (engine " << build_engine_id()
      << ", " << build_compiler() << ", " << build_flags() << ")\n- machine: " << vem::protocol::machine_description()
-     << "\n- date: " << date << "\n- scene: N_S " << a.structural * copies << ", N_V " << a.voids * copies
-     << (a.tile > 1 ? " (the states of N_S " + std::to_string(a.structural) + ", N_V " + std::to_string(a.voids) +
+     << "\n- date: " << date << "\n- scene: N_S " << bs.structural * copies << ", N_V " << bs.voids * copies
+     << (a.tile > 1 ? " (the states of N_S " + std::to_string(bs.structural) + ", N_V " + std::to_string(bs.voids) +
                           " tiled " + std::to_string(a.tile) + " x " + std::to_string(a.tile) + " x " +
                           std::to_string(a.tile) + ")"
                     : std::string())
      << ", Phi_S 0.4, the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
      << scene.skin << " r_S; " << a.steps << " timed steps after " << kWarmUp << " warm-up steps (both codes), " << a.reps
-     << " repetitions interleaved\n"
+     << " repetitions interleaved\n- states: "
+     << (a.states_file.empty() ? std::string("prepared by this binary (validation/bench/bench_state.hpp)")
+                               : "read from `" + a.states_file + "`, prepared by " + prepared.prepared_by)
+     << "\n"
      << "- core round trip: the time a cache line takes from one thread to the other and back, measured "
         "just before each repetition on more than one thread or rank (median, min - max); the host moves "
         "the two hardware threads, and two-thread speeds move with it (engine-reps.csv has every "
@@ -306,13 +355,20 @@ int run(const BenchArgs& a, const std::string& command_line) {
 Command register_bench(CLI::App& app, const std::string& command_line) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* sub = app.add_subcommand("bench", "Time the engine on the paper's particles (early and dense states)");
-  sub->add_option("--structural", args->structural, "N_S")->capture_default_str();
-  sub->add_option("--voids", args->voids, "N_V")->capture_default_str();
+  args->structural_opt = sub->add_option("--structural", args->structural, "N_S")->capture_default_str();
+  args->voids_opt = sub->add_option("--voids", args->voids, "N_V")->capture_default_str();
   sub->add_option("--steps", args->steps, "Timed steps per repetition")->capture_default_str();
   sub->add_option("--reps", args->reps, "Repetitions")->capture_default_str();
   sub->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
   sub->add_option("--threads", args->threads, "Thread counts to time")->delimiter(',');
-  sub->add_option("--skin", args->skin, "Verlet skin in r_S (default: the scene default)");
+  args->skin_opt = sub->add_option("--skin", args->skin, "Verlet skin in r_S (default: the scene default)");
+  CLI::Option* save = sub->add_option("--save-states", args->save_states,
+                  "Write the prepared states to this file and stop (for --states: an A/B of two binaries on "
+                  "the same states)");
+  sub->add_option("--states", args->states_file, "Time the states saved in this file (--save-states) instead of "
+                                                 "preparing them")
+      ->check(CLI::ExistingFile)
+      ->excludes(save);
   sub->add_option("--tile", args->tile, "Time k x k x k copies of the prepared states (N times k^3)")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
@@ -321,7 +377,17 @@ Command register_bench(CLI::App& app, const std::string& command_line) {
       ->delimiter(',')
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
-  return {sub, [args, command_line] { return run(*args, command_line); }};
+  return {sub, [args, command_line] {
+            try {
+              return run(*args, command_line);
+            } catch (const std::invalid_argument& e) {  // the options or the --states file
+              std::cerr << "error: " << e.what() << "\n";
+              return 2;
+            } catch (const std::exception& e) {
+              std::cerr << "\nerror: " << e.what() << "\n";
+              return 1;
+            }
+          }};
 }
 
 }  // namespace vem::cli
