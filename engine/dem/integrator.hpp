@@ -5,8 +5,9 @@
 // and the same for rotation (torque, 1/I) when present, with local damping applied to torque as
 // PFC does and viscous damping to translation only (as LIGGGHTS' fix viscous).
 // Returns the kinetic energy at step n from the mean of the two half-step velocities (J),
-// summed in fixed blocks so the value does not depend on the thread count, and the largest
-// |v(n+1/2)|^2: the stepper bounds how far any particle moved since the list's build by summing
+// summed in fixed blocks so the value does not depend on the thread count (with kEnergy; without,
+// 0: the stepper asks for it only at the steps it checks, a fifth of the update's arithmetic and
+// its one division saved at the others), and the largest |v(n+1/2)|^2: the stepper bounds how far any particle moved since the list's build by summing
 // max |v| dt, and measures the displacements themselves only when that bound reaches the rule
 // (rebuild_schedule.hpp). Measuring them here, every step, held a third of the update's time (the
 // reference is one more array to stream, and a square root per particle).
@@ -46,7 +47,7 @@ namespace detail {
 // registers with 1/m and the box's edges arranged to match. The kinetic energy's and the
 // speed's sums over components are formed per particle in the scalar order, and added to the
 // running sums particle by particle: the same bits as the scalar loop below.
-template <class Damping>
+template <bool kEnergy, class Damping>
 void integrate_pairs(const Damping& damping, const double dt, const PeriodicBox& box, const double* __restrict inv_mass,
                      const double* __restrict force, double* __restrict velocity, double* __restrict position,
                      std::size_t begin, std::size_t pairs, double& twice_ke, double& speed_squared) {
@@ -64,8 +65,10 @@ void integrate_pairs(const Damping& damping, const double dt, const PeriodicBox&
       const std::size_t at = 3 * i + 2 * static_cast<std::size_t>(k);
       const Double2 v = Double2::load(velocity + at);
       const Double2 n = v + step * damping.acceleration(Double2::load(force + at), v, im[k]);
-      const Double2 m = (v + n) * half;
-      mid_sq[k] = m * m;
+      if constexpr (kEnergy) {
+        const Double2 m = (v + n) * half;
+        mid_sq[k] = m * m;
+      }
       new_sq[k] = n * n;
       n.store(velocity + at);
       PeriodicBox::wrap_lanes(Double2::load(position + at) + n * step, edge[k]).store(position + at);
@@ -75,9 +78,11 @@ void integrate_pairs(const Damping& damping, const double dt, const PeriodicBox&
       const Double2 xy = Double2(_mm_shuffle_pd(q[0].v, q[1].v, 0b10)) + Double2(_mm_shuffle_pd(q[0].v, q[2].v, 0b01));
       return xy + Double2(_mm_shuffle_pd(q[1].v, q[2].v, 0b10));
     };
-    const Double2 ke = per_particle(mid_sq) / im_pair;
-    twice_ke += ke.lane0();
-    twice_ke += ke.lane1();
+    if constexpr (kEnergy) {
+      const Double2 ke = per_particle(mid_sq) / im_pair;
+      twice_ke += ke.lane0();
+      twice_ke += ke.lane1();
+    }
     // max(x, running) keeps the running value where x is NaN, as std::max(running, x) does.
     fastest = _mm_max_pd(per_particle(new_sq).v, fastest);
   }
@@ -93,7 +98,7 @@ void integrate_pairs(const Damping& damping, const double dt, const PeriodicBox&
 // (a Vec3 copied whole went through the stack). The arithmetic, and its order, is that of the
 // formulas above: the bits do not change. Without rotation, pairs of particles go through
 // integrate_pairs (where SSE2 is there) and an odd one through the scalar loop.
-template <bool kRotation, class Damping>
+template <bool kRotation, bool kEnergy, class Damping>
 StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damping& damping_in, const double dt,
                          std::size_t begin, std::size_t end) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double), "the flat loop reads Vec3 arrays as doubles");
@@ -108,7 +113,7 @@ StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damp
 #if defined(VEM_HAVE_DOUBLE2)
   if constexpr (!kRotation) {
     const std::size_t pairs = (end - begin) / 2;
-    integrate_pairs(damping, dt, box, inv_mass, reinterpret_cast<const double*>(force),
+    integrate_pairs<kEnergy>(damping, dt, box, inv_mass, reinterpret_cast<const double*>(force),
                     reinterpret_cast<double*>(velocity), reinterpret_cast<double*>(position), begin, pairs, twice_ke,
                     speed_squared);
     begin += 2 * pairs;
@@ -120,8 +125,10 @@ StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damp
     const double nx = vx + dt * damping.acceleration(force[i].x, vx, im);
     const double ny = vy + dt * damping.acceleration(force[i].y, vy, im);
     const double nz = vz + dt * damping.acceleration(force[i].z, vz, im);
-    const double mx = (vx + nx) * 0.5, my = (vy + ny) * 0.5, mz = (vz + nz) * 0.5;
-    twice_ke += (mx * mx + my * my + mz * mz) / im;
+    if constexpr (kEnergy) {
+      const double mx = (vx + nx) * 0.5, my = (vy + ny) * 0.5, mz = (vz + nz) * 0.5;
+      twice_ke += (mx * mx + my * my + mz * mz) / im;
+    }
     velocity[i] = Vec3{nx, ny, nz};
     const double px = position[i].x, py = position[i].y, pz = position[i].z;
     position[i] = box.wrap(Vec3{px + nx * dt, py + ny * dt, pz + nz * dt});
@@ -133,8 +140,10 @@ StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damp
       const Vec3 wn{w.x + dt * rotational_acceleration(damping, t.x, w.x, ii),
                     w.y + dt * rotational_acceleration(damping, t.y, w.y, ii),
                     w.z + dt * rotational_acceleration(damping, t.z, w.z, ii)};
-      const Vec3 wm = (w + wn) * 0.5;
-      twice_ke += dot(wm, wm) / ii;
+      if constexpr (kEnergy) {
+        const Vec3 wm = (w + wn) * 0.5;
+        twice_ke += dot(wm, wm) / ii;
+      }
       s.angular_velocity[i] = wn;
     }
   }
@@ -143,17 +152,17 @@ StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damp
 
 }  // namespace detail
 
-template <class Damping>
+template <bool kEnergy = true, class Damping>
 StepSums integrate(StepContext& ctx, const Damping& damping, std::vector<StepSums>& scratch) {
   ParticleState& s = ctx.state;
   const double dt = ctx.dt;
   const PeriodicBox& box = ctx.box;
   if (s.has_rotation())
     return blocked_reduce(s.size(), StepSums{}, scratch, ctx.neighbors.runs(), [&](std::size_t begin, std::size_t end) {
-      return detail::integrate_block<true>(s, box, damping, dt, begin, end);
+      return detail::integrate_block<true, kEnergy>(s, box, damping, dt, begin, end);
     });
   return blocked_reduce(s.size(), StepSums{}, scratch, ctx.neighbors.runs(), [&](std::size_t begin, std::size_t end) {
-    return detail::integrate_block<false>(s, box, damping, dt, begin, end);
+    return detail::integrate_block<false, kEnergy>(s, box, damping, dt, begin, end);
   });
 }
 

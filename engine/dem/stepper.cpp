@@ -79,9 +79,13 @@ class StepperImpl final : public Stepper {
       }
       if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
       else compute_forces(ctx, Shear{});
-      const StepSums sums = integrate(ctx, damping_, scratch_);
-      ke = sums.kinetic_energy;
+      // The kinetic energy at the last step (what the caller reads) and at every kEnergyEvery-th
+      // of the call: the blow-up check. It feeds nothing back, so the trajectory is the same.
+      const bool energy = n + 1 == steps || (n + 1) % kEnergyEvery == 0;
+      const StepSums sums = energy ? integrate<true>(ctx, damping_, scratch_) : integrate<false>(ctx, damping_, scratch_);
       due = schedule_.after_step(ctx, sums.speed_squared, ctx.dt);
+      if (!energy) continue;
+      ke = sums.kinetic_energy;
       if (!(ke <= max_kinetic_energy)) {  // also catches NaN
         ++done;
         elapsed_ = static_cast<double>(done) * ctx.dt;

@@ -48,11 +48,17 @@ struct SpringRecord {
   Vec3 force;
 };
 
+// The damped steppers check the kinetic energy against the blow-up bound at every
+// kEnergyEvery-th step of an advance() and at its last; a blow-up grows without bound, so it is
+// caught at most kEnergyEvery - 1 steps after it passes the bound.
+inline constexpr std::uint64_t kEnergyEvery = 64;
+
 class Stepper {
  public:
   virtual ~Stepper() = default;
   // Runs `steps` steps; returns the kinetic energy of the last one (J). `done` counts the steps
-  // completed, also when a blow-up is thrown (the step that blew up counts: its state is in place).
+  // completed, also when a blow-up is thrown (the step whose check caught it counts: its state is
+  // in place).
   virtual double advance(StepContext& ctx, std::uint64_t steps, double max_kinetic_energy,
                          std::uint64_t& done) = 0;
   virtual std::string name() const = 0;

@@ -2,6 +2,7 @@
 // every radius change, before anything changes; the kinetic-energy bound stops a blow-up.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 
 #include "dem/errors.hpp"
@@ -123,6 +124,42 @@ TEST(Guard, KineticEnergyBoundStopsABlowUp) {
   System ok(cfg, st);
   EXPECT_NO_THROW(ok.advance(2000));
   EXPECT_GT(ok.kinetic_energy(), 0.0);
+}
+
+// The energy is summed at every kEnergyEvery-th step of an advance() and at its last (stepper.hpp):
+// one step at a time sees the bound passed at the very step, one long advance() at its next check,
+// kEnergyEvery - 1 steps later at most. Either way the trajectory is the same, bit for bit.
+TEST(Guard, TheBoundIsCheckedEveryKEnergyEveryStepsAndAtTheLast) {
+  const std::vector<Species> sp = {{"s", 1000.0, 1e5, 0.0, 0.0}};
+  auto cfg = make_config(sp, PeriodicBox::cube(10.0), 0.2, DampingKind::none, 0, 0.2);
+  const double overlap = 0.1, k = 5e4;
+  cfg.max_kinetic_energy = 0.25 * k * overlap * overlap;
+  ParticleState st;
+  st.position = {{5, 5, 5}, {5 + 2 - overlap, 5, 5}};
+  st.radius = {1, 1};
+  st.species = {0, 0};
+  System one_by_one(cfg, st);
+  std::uint64_t passed = 0;  // the first step whose energy is above the bound
+  try {
+    for (int n = 0; n < 100000; ++n) one_by_one.advance(1);
+  } catch (const NumericalBlowUp&) {
+    passed = one_by_one.step_count();
+  }
+  ASSERT_GT(passed, 1u);
+  ASSERT_NE(passed % kEnergyEvery, 0u) << "choose a bound passed between two checks";
+  System at_once(cfg, st);
+  EXPECT_THROW(at_once.advance(100000), NumericalBlowUp);
+  EXPECT_EQ(at_once.step_count(), (passed / kEnergyEvery + 1) * kEnergyEvery);
+
+  // No bound: the same steps whole or one at a time give the same state and the same last energy.
+  cfg.max_kinetic_energy = std::numeric_limits<double>::infinity();
+  System whole(cfg, st), steps(cfg, st);
+  whole.advance(3 * kEnergyEvery + 5);
+  for (std::uint64_t n = 0; n < 3 * kEnergyEvery + 5; ++n) steps.advance(1);
+  EXPECT_EQ(whole.state().position[1].x, steps.state().position[1].x);
+  EXPECT_EQ(whole.state().velocity[1].x, steps.state().velocity[1].x);
+  EXPECT_EQ(whole.kinetic_energy(), steps.kinetic_energy());
+  EXPECT_GT(whole.kinetic_energy(), 0.0);
 }
 
 }  // namespace

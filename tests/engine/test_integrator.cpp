@@ -100,7 +100,9 @@ StepSums reference_update(ParticleState& s, const Damping& damping, double dt) {
 
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
-template <class Damping>
+// kEnergy false (the stepper's unchecked steps): the same velocities, positions and speed, and
+// no energy (0).
+template <bool kEnergy, class Damping>
 void expect_same_bits(std::size_t n, const Damping& damping) {
   Fixture engine(n), reference(n);
   std::size_t at_rest = 0;  // components with v = +-0 and F != 0: where local damping's mask acts
@@ -112,9 +114,9 @@ void expect_same_bits(std::size_t n, const Damping& damping) {
   const PairTable pairs;
   StepContext ctx{engine.state, engine.box, pairs, list, engine.dt};
   std::vector<StepSums> scratch;
-  const StepSums got = integrate(ctx, damping, scratch);
+  const StepSums got = integrate<kEnergy>(ctx, damping, scratch);
   const StepSums want = reference_update(reference.state, damping, reference.dt);
-  EXPECT_EQ(bits(got.kinetic_energy), bits(want.kinetic_energy)) << Damping::kName << ", N " << n;
+  EXPECT_EQ(bits(got.kinetic_energy), bits(kEnergy ? want.kinetic_energy : 0.0)) << Damping::kName << ", N " << n;
   EXPECT_EQ(bits(got.speed_squared), bits(want.speed_squared)) << Damping::kName << ", N " << n;
   std::size_t differ = 0, wrapped = 0;
   for (std::size_t i = 0; i < n; ++i)
@@ -132,12 +134,16 @@ void expect_same_bits(std::size_t n, const Damping& damping) {
 }
 
 TEST(Integrator, TwoAtATimeGivesTheFormulasBitsForEveryDampingAndEveryTail) {
+  // With the kinetic energy and without it.
   // 1 and 3: a lone particle and a pair plus one; 2053: two full blocks and a tail of 5;
   // 5121: enough particles for the threaded loop (kParallelMin), ending in an odd block.
   for (const std::size_t n : {std::size_t{1}, std::size_t{3}, std::size_t{2053}, std::size_t{5121}}) {
-    expect_same_bits(n, NoDamping{});
-    expect_same_bits(n, LocalDamping{0.7});
-    expect_same_bits(n, ViscousDamping{40.0});
+    expect_same_bits<true>(n, NoDamping{});
+    expect_same_bits<true>(n, LocalDamping{0.7});
+    expect_same_bits<true>(n, ViscousDamping{40.0});
+    expect_same_bits<false>(n, NoDamping{});
+    expect_same_bits<false>(n, LocalDamping{0.7});
+    expect_same_bits<false>(n, ViscousDamping{40.0});
   }
 }
 

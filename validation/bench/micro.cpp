@@ -86,7 +86,10 @@ void BM_NeighborBuild(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
-void BM_Integrator(benchmark::State& state) {
+// range(1) (BM_IntegratorEnergy): 1 with the kinetic energy (the stepper's checked steps), 0
+// without (the others); BM_Integrator is the former.
+template <bool kEnergy>
+void integrator(benchmark::State& state) {
   System sys = make_system(static_cast<std::size_t>(state.range(0)));
   ParticleState st = sys.state();
   NeighborList list(sys.config().skin);
@@ -97,8 +100,14 @@ void BM_Integrator(benchmark::State& state) {
   // arise while they grow).
   std::vector<StepSums> scratch;
   const LocalDamping damping{0.7};
-  for (auto _ : state) benchmark::DoNotOptimize(integrate(ctx, damping, scratch));
+  for (auto _ : state) benchmark::DoNotOptimize(integrate<kEnergy>(ctx, damping, scratch));
   state.SetItemsProcessed(state.iterations() * state.range(0));
+}
+
+void BM_Integrator(benchmark::State& state) { integrator<true>(state); }
+void BM_IntegratorEnergy(benchmark::State& state) {
+  if (state.range(1) != 0) integrator<true>(state);
+  else integrator<false>(state);
 }
 
 void BM_CoordinationNumber(benchmark::State& state) {
@@ -129,5 +138,6 @@ BENCHMARK(BM_Step)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::k
 BENCHMARK(BM_ForceKernel)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NeighborBuild)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Integrator)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IntegratorEnergy)->ArgsProduct({{10000, 100000}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_CoordinationNumber)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();
