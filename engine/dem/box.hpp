@@ -46,10 +46,16 @@ class PeriodicBox {
 
 #if defined(VEM_HAVE_DOUBLE2)
   // wrap1 lane by lane, x's lanes against the edges in l's: the same comparisons and the same
-  // one subtraction or addition, so the same bits (the update's flat loop, integrator.hpp).
+  // one subtraction or addition, so the same bits (the update's flat loop, integrator.hpp). The
+  // shift is l where x >= l, -l where x < 0 and +0 elsewhere, and x - shift is the one
+  // subtraction: x - (+0) is x (-0 included) and x - (-l) is x + l, bit for bit (IEEE 754
+  // defines subtraction as the addition of the negation). Four fewer operations than two selects.
   static Double2 wrap_lanes(Double2 x, Double2 l) {
-    const Double2 once = select(_mm_cmpge_pd(x.v, l.v), x - l, select(_mm_cmplt_pd(x.v, _mm_setzero_pd()), x + l, x));
-    return select(_mm_cmpge_pd(once.v, l.v), Double2(0.0), once);
+    const __m128d minus_l = _mm_xor_pd(l.v, _mm_set1_pd(-0.0));
+    const __m128d shift = _mm_or_pd(_mm_and_pd(_mm_cmpge_pd(x.v, l.v), l.v),
+                                    _mm_and_pd(_mm_cmplt_pd(x.v, _mm_setzero_pd()), minus_l));
+    const __m128d once = _mm_sub_pd(x.v, shift);
+    return Double2(_mm_andnot_pd(_mm_cmpge_pd(once, l.v), once));  // x + l rounded up to l: +0
   }
 #endif
 
