@@ -57,6 +57,15 @@ class PeriodicBox {
     const __m128d once = _mm_sub_pd(x.v, shift);
     return Double2(_mm_andnot_pd(_mm_cmpge_pd(once, l.v), once));  // x + l rounded up to l: +0
   }
+
+  // fold lane by lane: d - shift, the shift l where d > h, -l where d < -h and +0 elsewhere (the
+  // same one subtraction or addition as fold's branches, so the same bits), branch-free: a
+  // third of a list's pairs near a face in no predictable order cost a misprediction each.
+  // minus_h and minus_l are -h and -l (kept by the caller across a loop).
+  static __m128d fold_lanes(__m128d d, __m128d l, __m128d h, __m128d minus_l, __m128d minus_h) {
+    const __m128d shift = _mm_or_pd(_mm_and_pd(_mm_cmplt_pd(h, d), l), _mm_and_pd(_mm_cmplt_pd(d, minus_h), minus_l));
+    return _mm_sub_pd(d, shift);
+  }
 #endif
 
   // Maps any finite position into the box (unwrapped coordinates from other codes, edited states).
@@ -97,6 +106,9 @@ class PeriodicBox {
 
   Vec3 l_{1, 1, 1};
   Vec3 half_{0.5, 0.5, 0.5};
+
+ public:
+  const Vec3& halves() const { return half_; }
 };
 
 }  // namespace vem::dem

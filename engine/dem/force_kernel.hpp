@@ -97,13 +97,34 @@ struct PairArrays {
 template <bool kTeam, bool kReaction, class RowOf, class PartnerOf>
 inline void walk(const PairArrays& a, const PeriodicBox& box, std::uint32_t k_begin, std::uint32_t k_end,
                  ContactBuffer& buf, RowOf&& row_of, PartnerOf&& partner_of) {
+#if defined(VEM_HAVE_DOUBLE2)
+  // min_image's folds lane by lane ((x, y) in one register, z in another): the same bits.
+  const double* x = reinterpret_cast<const double*>(a.position);
+  const __m128d sign = _mm_set1_pd(-0.0);
+  const __m128d l_xy = _mm_set_pd(box.edges().y, box.edges().x), h_xy = _mm_set_pd(box.halves().y, box.halves().x);
+  const __m128d l_z = _mm_set_sd(box.edges().z), h_z = _mm_set_sd(box.halves().z);
+  const __m128d ml_xy = _mm_xor_pd(l_xy, sign), mh_xy = _mm_xor_pd(h_xy, sign);
+  const __m128d ml_z = _mm_xor_pd(l_z, sign), mh_z = _mm_xor_pd(h_z, sign);
+#endif
   for (std::uint32_t k = k_begin; k < k_end; ++k) {
     const std::uint32_t i = a.owners[k], j = a.indices[k];
+    const std::size_t c = buf.count;
+#if defined(VEM_HAVE_DOUBLE2)
+    const __m128d d_xy = PeriodicBox::fold_lanes(_mm_sub_pd(_mm_loadu_pd(x + 3 * i), _mm_loadu_pd(x + 3 * j)), l_xy,
+                                                 h_xy, ml_xy, mh_xy);
+    const __m128d d_z = PeriodicBox::fold_lanes(_mm_sub_sd(_mm_load_sd(x + 3 * i + 2), _mm_load_sd(x + 3 * j + 2)),
+                                                l_z, h_z, ml_z, mh_z);
+    const __m128d sq = _mm_mul_pd(d_xy, d_xy);
+    const double r2 = (_mm_cvtsd_f64(sq) + _mm_cvtsd_f64(_mm_unpackhi_pd(sq, sq))) + _mm_cvtsd_f64(_mm_mul_sd(d_z, d_z));
+    _mm_store_sd(buf.dx + c, d_xy);
+    _mm_storeh_pd(buf.dy + c, d_xy);
+    _mm_store_sd(buf.dz + c, d_z);
+#else
     const Vec3 d = box.min_image(a.position[i] - a.position[j]);
     const double r2 = dot(d, d);
-    const double reach = a.radius[i] + a.radius[j];
-    const std::size_t c = buf.count;
     buf.dx[c] = d.x, buf.dy[c] = d.y, buf.dz[c] = d.z;
+#endif
+    const double reach = a.radius[i] + a.radius[j];
     buf.r2[c] = r2, buf.reach[c] = reach, buf.k_n[c] = a.k_table[a.species[i] * a.species_count + a.species[j]];
     buf.row[c] = row_of(i);
     buf.partner[c] = partner_of(j);

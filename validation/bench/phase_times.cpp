@@ -31,8 +31,9 @@ template <class Damping>
 double update_ns(vem::dem::StepContext& ctx, const Damping& damping, int repeats) {
   std::vector<vem::dem::StepSums> scratch;
   double sink = 0.0;
-  const double ns = fastest_ns(repeats, ctx.state.size(), [&] { sink += integrate(ctx, damping, scratch).kinetic_energy; });
-  if (sink < 0.0) throw std::logic_error("time_phases: negative kinetic energy");  // keeps the sums live
+  // Without the kinetic energy, as at all but one in kEnergyEvery of the stepper's steps.
+  const double ns = fastest_ns(repeats, ctx.state.size(), [&] { sink += integrate<false>(ctx, damping, scratch).speed_squared; });
+  if (sink < 0.0) throw std::logic_error("time_phases: negative speed");  // keeps the sums live
   return ns;
 }
 

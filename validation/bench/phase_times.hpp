@@ -4,7 +4,8 @@
 // kernels the stepper calls:
 //   build    NeighborList::build (one rebuild of the half list and its force shares);
 //   forces   compute_forces (the pair pass);
-//   update   integrate with the system's damping (leapfrog, kinetic energy, largest speed);
+//   update   integrate with the system's damping (leapfrog, largest speed; without the kinetic
+//            energy, which the stepper sums at one step in kEnergyEvery);
 //   measure  NeighborList::displacement (one measurement of the rebuild rule).
 // Each is run `repeats` times and its fastest run kept: on a shared machine the fastest is the
 // one least disturbed. A step costs forces + update, plus a build and a measurement as often as a
