@@ -4,7 +4,8 @@
 # force pass as a jammed state does; a real run spends its steps elsewhere (docs/performance.md,
 # "A protocol run is not the bench's dense state"), so a change to the update shows here. Each
 # run's wall time is the whole `vem run`. Writes OUT/runs.csv (round, binary, seconds) and
-# OUT/ab.md (every round's B / A, their median and range). Run by hand, never in the tests.
+# OUT/ab.md (every round's B / A, their median and range, and whether both binaries' results are
+# the same bits); the run folders go to runs/ab-run/ (scratch). Run by hand, never in the tests.
 #   bash scripts/ab-run.sh A_VEM B_VEM ROUNDS SCENE OUT
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,6 +19,8 @@ for v in "$a" "$b"; do [ -x "$v" ] || { echo "not an executable: $v" >&2; exit 2
 [[ "$rounds" =~ ^[1-9][0-9]*$ ]] || { echo "ROUNDS must be a positive integer (got $rounds)" >&2; exit 2; }
 [ -f "$scene" ] || { echo "no scene file: $scene" >&2; exit 2; }
 mkdir -p "$out"
+work="runs/ab-run"
+mkdir -p "$work"
 echo "round,binary,seconds" > "$out/runs.csv"
 for r in $(seq 1 "$rounds"); do
   order="a b"
@@ -26,18 +29,18 @@ for r in $(seq 1 "$rounds"); do
     vem="$a"
     [ "$which" = b ] && vem="$b"
     echo "round $r/$rounds: $which ($vem)" >&2
-    start=$(date +%s.%N)
-    "$vem" run "$scene" -o "$out/run-$which" -j 1 -q --force > "$out/run-$which.log" 2>&1 ||
-      { echo "vem run failed: $out/run-$which.log" >&2; exit 1; }
-    end=$(date +%s.%N)
-    echo "$r,$which,$(echo "$end - $start" | bc)" >> "$out/runs.csv"
+    start=$(date +%s%N)
+    "$vem" run "$scene" -o "$work/$which" -j 1 -q --force > "$work/$which.log" 2>&1 ||
+      { echo "vem run failed: $work/$which.log" >&2; exit 1; }
+    end=$(date +%s%N)
+    echo "$r,$which,$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", (b - a) / 1e9 }')" >> "$out/runs.csv"
   done
 done
 # curve.csv without its wall_time column
 results() { awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wall_time") w = i } { if (w) $w = ""; print }' "$1"; }
 same="no: the two binaries' runs differ"
-cmp -s "$out/run-a/positions.bin" "$out/run-b/positions.bin" &&
-  [ "$(results "$out/run-a/curve.csv" | md5sum)" = "$(results "$out/run-b/curve.csv" | md5sum)" ] &&
+cmp -s "$work/a/positions.bin" "$work/b/positions.bin" &&
+  [ "$(results "$work/a/curve.csv" | md5sum)" = "$(results "$work/b/curve.csv" | md5sum)" ] &&
   same="yes: positions.bin and curve.csv (all but wall_time) are equal"
 {
   echo "# A/B: whole runs, $rounds interleaved rounds, one thread"
