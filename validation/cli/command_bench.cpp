@@ -292,6 +292,33 @@ int run(const BenchArgs& a, const std::string& command_line) {
        << "| code | state | damping | threads / ranks | repetition | core round trip, ns | M particle-steps/s | "
           "against one |\n|---|---|---|---|---|---|---|---|\n"
        << by_rep.str();
+  // The engine against LIGGGHTS repetition by repetition: within one repetition the two ran
+  // minutes apart at most, where the medians above mix every minute of the run (on a shared
+  // machine they can be taken in minutes of different speeds for the two codes).
+  std::ostringstream against;
+  for (const auto& e : samples) {
+    if (e.code != "engine" || e.damping != "viscous") continue;
+    const auto lig = std::find_if(samples.begin(), samples.end(), [&](const Sample& o) {
+      return o.code == "LIGGGHTS" && o.state == e.state && o.threads == e.threads;
+    });
+    if (lig == samples.end() || lig->rate.size() != e.rate.size()) continue;
+    std::vector<double> ratio;
+    for (std::size_t r = 0; r < e.rate.size(); ++r) ratio.push_back(e.rate[r] / lig->rate[r]);
+    std::ostringstream by;
+    for (std::size_t r = 0; r < ratio.size(); ++r) {
+      std::snprintf(line, sizeof line, "%s%.2fx", r ? ", " : "", ratio[r]);
+      by << line;
+    }
+    std::snprintf(line, sizeof line, "| %s | %d | %s | %.2fx | %.2fx - %.2fx |\n", e.state.c_str(), e.threads,
+                  by.str().c_str(), median(ratio), *std::min_element(ratio.begin(), ratio.end()),
+                  *std::max_element(ratio.begin(), ratio.end()));
+    against << line;
+  }
+  if (!against.str().empty())
+    md << "\nThe engine (viscous) against LIGGGHTS on as many threads as ranks, repetition by repetition (the ratio "
+          "of the two rates taken in the same repetition):\n\n"
+       << "| state | threads / ranks | by repetition | median | min - max |\n|---|---|---|---|---|\n"
+       << against.str();
   // Each part of the step timed on its own on the same states (phase_times.hpp), weighted by how
   // often the timed runs did it, beside the timed step.
   std::ostringstream phases;
