@@ -23,6 +23,7 @@ class PeriodicBox {
   static PeriodicBox cube(double edge) { return PeriodicBox({edge, edge, edge}); }
 
   const Vec3& edges() const { return l_; }
+  const Vec3& halves() const { return half_; }  // l / 2, the minimum image's threshold
   double volume() const { return l_.x * l_.y * l_.z; }
   double min_edge() const { return std::min({l_.x, l_.y, l_.z}); }
 
@@ -59,9 +60,9 @@ class PeriodicBox {
   }
 
   // fold lane by lane: d - shift, the shift l where d > h, -l where d < -h and +0 elsewhere (the
-  // same one subtraction or addition as fold's branches, so the same bits), branch-free: a
-  // third of a list's pairs near a face in no predictable order cost a misprediction each.
-  // minus_h and minus_l are -h and -l (kept by the caller across a loop).
+  // same one subtraction or addition as fold's branches, so the same bits), branch-free: in the
+  // force walk the pairs across a face come in no predictable order, and each cost a
+  // misprediction. minus_h and minus_l are -h and -l (kept by the caller across a loop).
   static __m128d fold_lanes(__m128d d, __m128d l, __m128d h, __m128d minus_l, __m128d minus_h) {
     const __m128d shift = _mm_or_pd(_mm_and_pd(_mm_cmplt_pd(h, d), l), _mm_and_pd(_mm_cmplt_pd(d, minus_h), minus_l));
     return _mm_sub_pd(d, shift);
@@ -107,8 +108,6 @@ class PeriodicBox {
   Vec3 l_{1, 1, 1};
   Vec3 half_{0.5, 0.5, 0.5};
 
- public:
-  const Vec3& halves() const { return half_; }
 };
 
 }  // namespace vem::dem

@@ -5,9 +5,10 @@
 // and the same for rotation (torque, 1/I) when present, with local damping applied to torque as
 // PFC does and viscous damping to translation only (as LIGGGHTS' fix viscous).
 // Returns the kinetic energy at step n from the mean of the two half-step velocities (J),
-// summed in fixed blocks so the value does not depend on the thread count (with kEnergy; without,
-// 0: the stepper asks for it only at the steps it checks, a fifth of the update's arithmetic and
-// its one division saved at the others), and the largest |v(n+1/2)|^2: the stepper bounds how far any particle moved since the list's build by summing
+// summed in fixed blocks so the value does not depend on the thread count (with kEnergy; without
+// it 0: the stepper asks for it only at the steps it checks, and the others save its arithmetic
+// and its division, a third of the update's time in BM_IntegratorEnergy), and the largest
+// |v(n+1/2)|^2: the stepper bounds how far any particle moved since the list's build by summing
 // max |v| dt, and measures the displacements themselves only when that bound reaches the rule
 // (rebuild_schedule.hpp). Measuring them here, every step, held a third of the update's time (the
 // reference is one more array to stream, and a square root per particle).

@@ -48,9 +48,10 @@ struct SpringRecord {
   Vec3 force;
 };
 
-// The damped steppers check the kinetic energy against the blow-up bound at every
-// kEnergyEvery-th step of an advance() and at its last; a blow-up grows without bound, so it is
-// caught at most kEnergyEvery - 1 steps after it passes the bound.
+// The fixed-step steppers check the kinetic energy against the blow-up bound at every
+// kEnergyEvery-th step of an advance() and at its last (FIRE, which needs it every step, at every
+// step); a blow-up grows without bound, so it is caught at most kEnergyEvery - 1 steps after it
+// passes the bound.
 inline constexpr std::uint64_t kEnergyEvery = 64;
 
 class Stepper {
