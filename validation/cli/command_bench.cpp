@@ -94,7 +94,8 @@ vem::bench::BenchStates bench_states(const BenchArgs& a) {
     if (opt != nullptr && opt->count() > 0 && given != saved) {
       std::ostringstream msg;
       msg << "vem bench: " << name << " " << given << " disagrees with " << a.states_file << ", whose states were "
-          << "prepared with " << name << " " << saved << " (leave " << name << " out, or prepare new states)";
+          << "prepared with " << name << " " << saved << (name == "--skin" && saved == 0 ? " (the scene default)" : "")
+          << " (leave " << name << " out, or prepare new states)";
       throw std::invalid_argument(msg.str());
     }
   };
@@ -222,7 +223,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
                           " tiled " + std::to_string(a.tile) + " x " + std::to_string(a.tile) + " x " +
                           std::to_string(a.tile) + ")"
                     : std::string())
-     << ", Phi_S 0.4, the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
+     << ", Phi_S " << bs.phi_s << ", the paper's materials, inertia `" << vem::dem::to_string(scene.inertia) << "`, skin "
      << scene.skin << " r_S; " << a.steps << " timed steps after " << kWarmUp << " warm-up steps (both codes), " << a.reps
      << " repetitions interleaved\n- states: "
      << (a.states_file.empty() ? std::string("prepared by this binary (validation/bench/bench_state.hpp)")
