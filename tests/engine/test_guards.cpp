@@ -97,18 +97,25 @@ TEST(Guard, SetSpeciesRadiusRefusesAndLeavesStateUnchanged) {
   EXPECT_EQ(sys.state().radius[1], 1.2);
 }
 
-TEST(Guard, KineticEnergyBoundStopsABlowUp) {
-  // Two overlapping spheres released from rest reach KE = k U^2 / 2 (all strain energy); a bound
-  // of half that is passed during the rebound.
-  const std::vector<Species> sp = {{"s", 1000.0, 1e5, 0.0, 0.0}};
-  auto cfg = make_config(sp, PeriodicBox::cube(10.0), 0.2, DampingKind::none, 0, 0.2);
-  const double overlap = 0.1, k = 5e4;
-  cfg.max_kinetic_energy = 0.25 * k * overlap * overlap;
+// Two overlapping spheres released from rest reach KE = k U^2 / 2 (all strain energy, U the
+// overlap, k the pair's stiffness); the bound is `fraction` of that.
+struct Rebound {
+  static constexpr double kOverlap = 0.1, kPairStiffness = 5e4;
+  EngineConfig cfg;
   ParticleState st;
-  st.position = {{5, 5, 5}, {5 + 2 - overlap, 5, 5}};
-  st.radius = {1, 1};
-  st.species = {0, 0};
-  System sys(cfg, st);
+  explicit Rebound(double fraction)
+      : cfg(make_config({{"s", 1000.0, 1e5, 0.0, 0.0}}, PeriodicBox::cube(10.0), 0.2, DampingKind::none, 0, 0.2)) {
+    cfg.max_kinetic_energy = fraction * 0.5 * kPairStiffness * kOverlap * kOverlap;
+    st.position = {{5, 5, 5}, {5 + 2 - kOverlap, 5, 5}};
+    st.radius = {1, 1};
+    st.species = {0, 0};
+  }
+};
+
+TEST(Guard, KineticEnergyBoundStopsABlowUp) {
+  // A bound of half the rebound's energy is passed during the rebound.
+  const Rebound half(0.5);
+  System sys(half.cfg, half.st);
   try {
     sys.advance(100000);
     ADD_FAILURE() << "no NumericalBlowUp";
@@ -120,8 +127,8 @@ TEST(Guard, KineticEnergyBoundStopsABlowUp) {
     EXPECT_DOUBLE_EQ(sys.time(), static_cast<double>(sys.step_count()) * sys.dt());
   }
   // A bound above the total energy is never passed.
-  cfg.max_kinetic_energy = 0.51 * k * overlap * overlap;
-  System ok(cfg, st);
+  const Rebound above(1.02);
+  System ok(above.cfg, above.st);
   EXPECT_NO_THROW(ok.advance(2000));
   EXPECT_GT(ok.kinetic_energy(), 0.0);
 }
@@ -130,14 +137,9 @@ TEST(Guard, KineticEnergyBoundStopsABlowUp) {
 // one step at a time sees the bound passed at the very step, one long advance() at its next check,
 // kEnergyEvery - 1 steps later at most. Either way the trajectory is the same, bit for bit.
 TEST(Guard, TheBoundIsCheckedEveryKEnergyEveryStepsAndAtTheLast) {
-  const std::vector<Species> sp = {{"s", 1000.0, 1e5, 0.0, 0.0}};
-  auto cfg = make_config(sp, PeriodicBox::cube(10.0), 0.2, DampingKind::none, 0, 0.2);
-  const double overlap = 0.1, k = 5e4;
-  cfg.max_kinetic_energy = 0.25 * k * overlap * overlap;
-  ParticleState st;
-  st.position = {{5, 5, 5}, {5 + 2 - overlap, 5, 5}};
-  st.radius = {1, 1};
-  st.species = {0, 0};
+  Rebound half(0.5);
+  auto& cfg = half.cfg;
+  const auto& st = half.st;
   System one_by_one(cfg, st);
   std::uint64_t passed = 0;  // the first step whose energy is above the bound
   try {
