@@ -31,6 +31,18 @@ std::pair<std::size_t, std::size_t> share_of(const Segments& runs, std::size_t r
           first + len * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team)};
 }
 
+// x rounded to float and back. GCC 12's SLP vectorizer dropped the round trip of three such
+// conversions in a row (-O2 and above; -fno-tree-slp-vectorize kept it), so that row i tested
+// its candidates from its exact position instead of its float copy: the empty asm makes the
+// float a value the optimiser must produce.
+double round_to_float(double x) {
+  float f = static_cast<float>(x);
+#if defined(__GNUC__)
+  asm("" : "+x"(f));
+#endif
+  return static_cast<double>(f);
+}
+
 int cell_index_1d(double x, double cell, int n) {
   int c = static_cast<int>(x / cell);
   return c < 0 ? 0 : (c >= n ? n - 1 : c);
@@ -71,7 +83,7 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
       g.cell[d] = edges[d] / g.n[d];
     }
     g.start.assign(static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2] + 1, 0);
-    g.packed.resize(g.count);
+    g.packed.resize(g.count + 3);  // the scan reads four entries at a time
   }
   // Counting sort by cell; indices ascend within a cell because i ascends. The cell is found
   // twice (count, then place) rather than kept: scratch for it would be 4 bytes per particle.
@@ -95,6 +107,31 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
     g.start[0] = 0;
   }
   packed_count_ = state.size();
+  // Each pair of grids' stencil (w cells each way, or the whole row where that wraps onto
+  // itself) and cut: R_a and R_b as floats (the rounding margin_ covers), plus the skin.
+  const std::size_t grids = grids_.size();
+  const double l_max = std::max({edges[0], edges[1], edges[2]});
+  stencils_.assign(grids * grids, Stencil{});
+  for (std::size_t a = 0; a < grids; ++a)
+    for (std::size_t b = 0; b < grids; ++b) {
+      Stencil& st = stencils_[a * grids + b];
+      const Grid& g = grids_[b];
+      const double reach = grids_[a].r_max + g.r_max + skin_;
+      for (int d = 0; d < 3; ++d) {
+        st.w[d] = static_cast<int>(std::ceil(reach / g.cell[d]));
+        st.wraps[d] = 2 * st.w[d] + 1 >= g.n[d];
+      }
+      const double cut = static_cast<double>(static_cast<float>(grids_[a].r_max)) + skin_ + margin_ +
+                         static_cast<double>(static_cast<float>(g.r_max));
+      st.cut2 = cut * cut;
+      // The float test (scan_row) errs on |d| by at most about 5 l 2^-24 and on d.d by 4 2^-24 of
+      // itself: a cut of cut + l 2^-18 covers both while the cut is under 28 l. Floats hold these
+      // squares for lengths from 1e-17 m to 1e18 m, and its lanes compare indices as signed
+      // 32-bit integers; other scenes test every candidate exactly.
+      const double wide = cut + std::ldexp(l_max, -18);
+      st.cut2_float = std::nextafter(static_cast<float>(wide * wide), std::numeric_limits<float>::infinity());
+      st.use_float = l_max < 1e18 && cut > 1e-17 && cut < 28 * l_max && state.size() < 0x7fffffffu;
+    }
 }
 
 // Which pairs row i keeps from grid b (species of i: a):
@@ -112,28 +149,108 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
   // both rows of a pair see the same separation, and the cut is widened by margin_, which bounds
   // the rounding of it and of the radii: every pair closer than R_a + R_b + skin is listed, and
   // the few listed beyond it are never in contact (the force kernel tests the exact separation).
-  const Vec3 xi_f{static_cast<float>(xi.x), static_cast<float>(xi.y), static_cast<float>(xi.z)};
+  const Vec3 xi_f{round_to_float(xi.x), round_to_float(xi.y), round_to_float(xi.z)};
   const std::uint8_t a = state.species[i];
-  const double r_max_a = grids_[a].r_max;
   const std::uint32_t self = static_cast<std::uint32_t>(i);
-  const double cut0 = static_cast<double>(static_cast<float>(r_max_a)) + skin_ + margin_;
   constexpr std::uint32_t kNever = 0xffffffffu;
-  // Appends the kept candidates of packed[begin, end): within the cut, and either at or after
-  // `free_from` or allowed by index (j > i, or j < i when `keep_lower`). Branch-free: every
-  // candidate is written, the cursor advances for those kept.
+  // Two stages. The first passes on the slots of the candidates that the index allows (j > i,
+  // j < i when `keep_lower`, or any at or after `free_from`) and that a float test, four at a
+  // time, puts within a cut widened well past its rounding (Stencil::cut2_float); the second
+  // tests those few exactly, as the list always did, and appends the kept ones in their order.
+  // In the dense state a row has about 36 candidates and keeps 3.5: the float test spares most
+  // of them the exact one, and every candidate the exact test keeps passes it, so the list is
+  // the same, entry for entry. Without SSE2 the first stage passes on every candidate.
+  constexpr std::size_t kNear = 256;
+  std::uint32_t near[kNear];  // slots into the current grid's packed array
+  std::size_t near_count = 0;
+  const Grid* near_grid = nullptr;
+  double cut2 = 0.0;  // m^2, the exact test's cut for near_grid
+  auto confirm = [&] {
+    grow_for(out, pos + near_count);
+    std::uint32_t* dst = out.data();
+    const Grid::Entry* packed = near_grid->packed.data();
+    for (std::size_t m = 0; m < near_count; ++m) {
+      const Grid::Entry& e = packed[near[m]];
+      const Vec3 d = box.min_image(xi_f - Vec3{e.x, e.y, e.z});
+      dst[pos] = e.index;
+      pos += static_cast<std::size_t>(dot(d, d) < cut2);
+    }
+    near_count = 0;
+  };
+#if defined(VEM_HAVE_DOUBLE2)
+  // Four candidates at a time, in float (the cut's slack: Stencil::cut2_float). A fold taken in
+  // one precision and not the other happens only where a component is half an edge, and both
+  // images are then half an edge long.
+  const Vec3& l = box.edges();
+  const __m128 x_f = _mm_set1_ps(static_cast<float>(xi.x)), y_f = _mm_set1_ps(static_cast<float>(xi.y)),
+               z_f = _mm_set1_ps(static_cast<float>(xi.z));
+  const __m128 lx = _mm_set1_ps(static_cast<float>(l.x)), ly = _mm_set1_ps(static_cast<float>(l.y)),
+               lz = _mm_set1_ps(static_cast<float>(l.z));
+  const __m128 hx = _mm_set1_ps(static_cast<float>(box.halves().x)),
+               hy = _mm_set1_ps(static_cast<float>(box.halves().y)),
+               hz = _mm_set1_ps(static_cast<float>(box.halves().z));
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  auto fold4 = [sign](__m128 d, __m128 l4, __m128 h4) {
+    const __m128 up = _mm_and_ps(_mm_cmpgt_ps(d, h4), l4);
+    const __m128 down = _mm_and_ps(_mm_cmplt_ps(d, _mm_xor_ps(h4, sign)), _mm_xor_ps(l4, sign));
+    return _mm_sub_ps(d, _mm_or_ps(up, down));
+  };
+  __m128 cut2_f = _mm_setzero_ps();
+  bool use_float = false;
+#endif
+  auto start_grid = [&](const Grid& g, const Stencil& st) {
+    near_grid = &g;
+    cut2 = st.cut2;
+#if defined(VEM_HAVE_DOUBLE2)
+    use_float = st.use_float;
+    cut2_f = _mm_set1_ps(st.cut2_float);
+#endif
+  };
   auto scan_run = [&](const Grid& g, std::uint32_t begin, std::uint32_t end, std::uint32_t free_from,
                       bool keep_lower) {
-    grow_for(out, pos + (end - begin));
-    std::uint32_t* dst = out.data();
     const Grid::Entry* packed = g.packed.data();
-    const double cut = cut0 + static_cast<double>(static_cast<float>(g.r_max));
-    const double cut2 = cut * cut;
+#if defined(VEM_HAVE_DOUBLE2)
+    if (use_float) {
+      // Lanes as signed 32-bit integers: slots and indices stay below 2^31 (use_float).
+      const __m128i lanes = _mm_set_epi32(3, 2, 1, 0);
+      const __m128i self_v = _mm_set1_epi32(static_cast<int>(self));
+      const __m128i end_v = _mm_set1_epi32(static_cast<int>(end));
+      const __m128i free_v = _mm_set1_epi32(static_cast<int>(std::min(free_from, end)) - 1);
+      const __m128i lower_v = _mm_set1_epi32(keep_lower ? -1 : 0);
+      for (std::uint32_t k = begin; k < end; k += 4) {
+        if (near_count + 4 > kNear) confirm();
+        // Four entries (x, y, z, index) as the columns of a 4 x 4 transpose: the grid's packed
+        // array holds three more entries than members, so k + 3 can be read.
+        const float* e = reinterpret_cast<const float*>(packed + k);
+        __m128 cx = _mm_loadu_ps(e), cy = _mm_loadu_ps(e + 4), cz = _mm_loadu_ps(e + 8), cj = _mm_loadu_ps(e + 12);
+        _MM_TRANSPOSE4_PS(cx, cy, cz, cj);
+        const __m128 dx = fold4(_mm_sub_ps(x_f, cx), lx, hx), dy = fold4(_mm_sub_ps(y_f, cy), ly, hy),
+                     dz = fold4(_mm_sub_ps(z_f, cz), lz, hz);
+        const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+        const __m128i kk = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), lanes);
+        const __m128i j = _mm_castps_si128(cj);
+        const __m128i by_index = _mm_or_si128(_mm_or_si128(_mm_cmpgt_epi32(kk, free_v), _mm_cmpgt_epi32(j, self_v)),
+                                              _mm_and_si128(lower_v, _mm_cmplt_epi32(j, self_v)));
+        const __m128i take = _mm_and_si128(_mm_and_si128(by_index, _mm_cmpgt_epi32(end_v, kk)),
+                                           _mm_castps_si128(_mm_cmplt_ps(r2, cut2_f)));
+        const unsigned bits = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(take)));
+        near[near_count] = k;
+        near_count += bits & 1u;
+        near[near_count] = k + 1;
+        near_count += (bits >> 1) & 1u;
+        near[near_count] = k + 2;
+        near_count += (bits >> 2) & 1u;
+        near[near_count] = k + 3;
+        near_count += bits >> 3;
+      }
+      return;
+    }
+#endif
     for (std::uint32_t k = begin; k < end; ++k) {
-      const Vec3 d = box.min_image(xi_f - Vec3{packed[k].x, packed[k].y, packed[k].z});
+      if (near_count == kNear) confirm();
       const std::uint32_t j = packed[k].index;
-      dst[pos] = j;
-      pos += static_cast<std::size_t>((dot(d, d) < cut2) &
-                                      ((k >= free_from) | (j > self) | (keep_lower & (j < self))));
+      near[near_count] = k;
+      near_count += static_cast<std::size_t>((k >= free_from) | (j > self) | (keep_lower & (j < self)));
     }
   };
   // One (y, z) row of cells, x from home_x + dx_lo to home_x + dx_hi (wrapped): one or two
@@ -162,23 +279,17 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
     if (g.count == 0) continue;
     const bool full = kind_ == ListKind::full;
     if (!full && b < a) continue;
-    const double reach = r_max_a + g.r_max + skin_;
+    const Stencil& st = stencils_[a * grids_.size() + b];
+    start_grid(g, st);
     const int home[3] = {cell_index_1d(xi.x, g.cell[0], g.n[0]),
                          cell_index_1d(xi.y, g.cell[1], g.n[1]),
                          cell_index_1d(xi.z, g.cell[2], g.n[2])};
-    // Cells to visit per dimension: the stencil, or the whole row when the stencil wraps onto itself.
-    int w[3], lo[3], count[3];
-    bool wraps = false;
+    const int* w = st.w;
+    const bool wraps = st.wraps[0] || st.wraps[1] || st.wraps[2];
+    int lo[3], count[3];
     for (int d = 0; d < 3; ++d) {
-      w[d] = static_cast<int>(std::ceil(reach / g.cell[d]));
-      if (2 * w[d] + 1 >= g.n[d]) {
-        lo[d] = 0;
-        count[d] = g.n[d];
-        wraps = true;
-      } else {
-        lo[d] = home[d] - w[d];
-        count[d] = 2 * w[d] + 1;
-      }
+      lo[d] = st.wraps[d] ? 0 : home[d] - w[d];
+      count[d] = st.wraps[d] ? g.n[d] : 2 * w[d] + 1;
     }
     const std::size_t ny = static_cast<std::size_t>(g.n[1]), nx = static_cast<std::size_t>(g.n[0]);
     auto row_of = [&](int cz, int cy) { return (static_cast<std::size_t>(cz) * ny + static_cast<std::size_t>(cy)) * nx; };
@@ -189,6 +300,7 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
       for (int dz = 0; dz < count[2]; ++dz)
         for (int dy = 0; dy < count[1]; ++dy)
           scan_x(g, row_of(wrap(lo[2] + dz, g.n[2]), wrap(lo[1] + dy, g.n[1])), lo[0], count[0], free_from, full);
+      confirm();
       continue;
     }
     // Half stencil of the particle's own grid.
@@ -200,6 +312,7 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
         else
           scan_x(g, row, home[0] - w[0], 2 * w[0] + 1, 0u, false);
       }
+    confirm();
   }
   return pos;
 }
@@ -341,6 +454,7 @@ std::size_t NeighborList::memory_bytes() const {
                   shares_.memory_bytes();
   for (const auto& rows : thread_rows_) b += rows.capacity() * sizeof(std::uint32_t);
   for (const auto& g : grids_) b += g.start.capacity() * sizeof(std::uint32_t) + g.packed.capacity() * sizeof(Grid::Entry);
+  b += stencils_.capacity() * sizeof(Stencil);
   return b;
 }
 

@@ -138,6 +138,15 @@ class NeighborList {
     int cell_of(const Vec3& p) const;
   };
 
+  // What row i of species a scans in grid b, set by bin(): stencils_[a * grids + b].
+  struct Stencil {
+    int w[3] = {0, 0, 0};                   // cells each way: ceil((R_a + R_b + skin) / cell)
+    bool wraps[3] = {false, false, false};  // 2 w + 1 cells reach round the box: the whole row
+    double cut2 = 0.0;                      // m^2, the exact test's cut
+    float cut2_float = 0.0f;                // m^2, the float prefilter's (wider)
+    bool use_float = false;                 // the prefilter's floats and lanes hold this scene
+  };
+
   void bin(const ParticleState& state, const PeriodicBox& box);
   // Appends row i to out at pos (growing out as needed); returns the new end.
   std::size_t scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
@@ -151,6 +160,7 @@ class NeighborList {
   double margin_ = 0.0;  // m, bound on the float rounding of a separation plus a radius sum
   ListKind kind_;
   std::vector<Grid> grids_;
+  std::vector<Stencil> stencils_;
   std::vector<std::vector<std::uint32_t>> thread_rows_;  // builds on several threads: each one's rows
   std::size_t packed_count_ = 0;                         // particles binned at the last build
   std::vector<std::uint32_t> offsets_;

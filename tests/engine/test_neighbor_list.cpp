@@ -375,6 +375,68 @@ TEST_P(ListKinds, MeasuresFromTheFloatCopyAndListsBySpeciesLargestRadius) {
   EXPECT_FALSE(list.needs_rebuild(grown, box));
 }
 
+TEST_P(ListKinds, ListsExactlyThePairsWithinTheCutOfTheFloatCopyAtItsEdge) {
+  // The scan tests most candidates in float and only those near the cut exactly. Its list must
+  // be the exact test's: (i, j) listed if and only if the separation of the float copies
+  // (differenced in double, minimum image) is under (R_a + skin + margin) + R_b, the radii as
+  // floats. Pairs are placed within 1e-6 to 1e-9 of that cut, on either side, inside the box and
+  // through its faces and corners, in a box of unit scale and in one of the paper's (edges of
+  // 1e-5 m), where a float prefilter without enough slack drops some of the inner ones.
+  for (const double unit : {1.0, 2.5e-7}) {
+    const PeriodicBox box = PeriodicBox::cube(44.0 * unit);
+    const double radius[2] = {1.0 * unit, 0.5 * unit}, skin = 0.1 * unit;
+    NeighborList list(skin, GetParam());
+    Random rng(5);
+    ParticleState st;
+    auto add = [&](Vec3 x, std::uint8_t species) {
+      st.position.push_back(box.wrap(x));
+      st.velocity.push_back({});
+      st.force.push_back({});
+      st.radius.push_back(radius[species]);
+      st.inv_mass.push_back(1.0);
+      st.species.push_back(species);
+    };
+    // The margin is known before the build: l_max 2^-21.
+    const double margin = std::ldexp(44.0 * unit, -21);
+    auto cut_of = [&](std::uint8_t a, std::uint8_t b) {
+      return static_cast<double>(static_cast<float>(radius[a])) + skin + margin + static_cast<double>(static_cast<float>(radius[b]));
+    };
+    const double offsets[] = {-1e-6, -1e-7, -3e-8, -1e-8, -1e-9, 1e-9, 1e-8, 3e-8, 1e-7};
+    for (int p = 0; p < 160; ++p) {
+      const std::uint8_t a = static_cast<std::uint8_t>(p % 2), b = static_cast<std::uint8_t>((p / 2) % 2);
+      // A third of the pairs straddle a face (or an edge or a corner): one member near 0.
+      Vec3 x{rng.uniform(0, 44.0) * unit, rng.uniform(0, 44.0) * unit, rng.uniform(0, 44.0) * unit};
+      if (p % 3 == 0) x.x = rng.uniform(0, 0.5) * unit;
+      if (p % 6 == 0) x.y = rng.uniform(0, 0.5) * unit;
+      if (p % 12 == 0) x.z = rng.uniform(0, 0.5) * unit;
+      const double ct = rng.uniform(-1, 1), phi = rng.uniform(0, 6.283185307179586), st2 = std::sqrt(1 - ct * ct);
+      const Vec3 dir{st2 * std::cos(phi), st2 * std::sin(phi), ct};
+      add(x, a);
+      add(x - dir * (cut_of(a, b) * (1 + offsets[p % 9])), b);
+    }
+    list.build(st, box);
+    ASSERT_EQ(list.margin(), margin);
+    std::size_t listed_pairs = 0, at_edge = 0;
+    for (std::uint32_t i = 0; i < st.size(); ++i)
+      for (std::uint32_t j = i + 1; j < st.size(); ++j) {
+        auto as_float = [](Vec3 v) {
+          return Vec3{static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+        };
+        const Vec3 d = box.min_image(as_float(st.position[i]) - as_float(st.position[j]));
+        const double cut = std::max(cut_of(st.species[i], st.species[j]), cut_of(st.species[j], st.species[i]));
+        const double cut_ab = cut_of(std::min(st.species[i], st.species[j]), std::max(st.species[i], st.species[j]));
+        const bool inside = dot(d, d) < cut_ab * cut_ab;
+        at_edge += std::abs(std::sqrt(dot(d, d)) / cut - 1) < 2e-6;
+        EXPECT_EQ(listed(list, i, j), inside) << "unit " << unit << ", pair " << i << "-" << j << ": |d| / cut - 1 = "
+                                              << std::sqrt(dot(d, d)) / cut_ab - 1;
+        listed_pairs += inside;
+      }
+    EXPECT_GE(at_edge, 150u);
+    EXPECT_GE(listed_pairs, 80u);
+    expect_well_formed(list);
+  }
+}
+
 TEST(NeighborList, HoldsAtMostAnEighthMoreThanItsEntriesAfterTheListGrows) {
   // std::vector's growth doubles: a list that outgrew its capacity by a few entries would hold
   // twice the memory it needs from then on. The list (offsets, entries and owners) and the grids
