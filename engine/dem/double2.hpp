@@ -52,10 +52,6 @@ inline Double2 with_sign_of(Double2 x, Double2 s) {
 inline Double2 zero_where_zero(Double2 x, Double2 v) {
   return Double2(_mm_and_pd(x.v, _mm_cmpneq_pd(v.v, _mm_setzero_pd())));
 }
-// Lane by lane: yes where the mask is set, no where it is clear.
-inline Double2 select(__m128d mask, Double2 yes, Double2 no) {
-  return Double2(_mm_or_pd(_mm_and_pd(mask, yes.v), _mm_andnot_pd(mask, no.v)));
-}
 
 #endif
 

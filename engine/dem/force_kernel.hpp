@@ -38,7 +38,9 @@ inline constexpr std::uint32_t kElsewhere = 0xffffffffu;  // a term another thre
 
 struct ContactBuffer {
   static constexpr std::size_t kCapacity = 256;
-  double dx[kCapacity], dy[kCapacity], dz[kCapacity];
+  // d by entry: (x, y) of entry m at dxy[2 m], z at dz[m], so that the pair (x, y) is one
+  // register from the walk to the sums (one load and one store of the force's x and y a term).
+  double dxy[2 * kCapacity], dz[kCapacity];
   double r2[kCapacity], reach[kCapacity], k_n[kCapacity], scale[kCapacity];
   std::uint32_t row[kCapacity];      // particle that gets +d s, or kElsewhere
   std::uint32_t partner[kCapacity];  // particle that gets -d s, or kElsewhere
@@ -52,9 +54,29 @@ struct ContactBuffer {
       const double r = std::sqrt(r2[m]);
       scale[m] = LinearNormal::force(k_n[m], reach[m] - r) / r;
     }
+#if defined(VEM_HAVE_DOUBLE2)
+    // The same products, sums and differences per component as the scalar form below, (x, y)
+    // in the lanes of one register: the same bits.
+    double* f = reinterpret_cast<double*>(force);
+    double elsewhere[3] = {0.0, 0.0, 0.0};  // the terms another thread adds
+    auto at = [&](std::uint32_t p) { return kTeam && p == kElsewhere ? elsewhere : f + 3 * static_cast<std::size_t>(p); };
+    for (std::size_t m = 0; m < count; ++m) {
+      const __m128d s = _mm_set1_pd(scale[m]);
+      const __m128d t_xy = _mm_mul_pd(_mm_loadu_pd(dxy + 2 * m), s);
+      const __m128d t_z = _mm_mul_sd(_mm_load_sd(dz + m), s);
+      double* fr = at(row[m]);
+      _mm_storeu_pd(fr, _mm_add_pd(_mm_loadu_pd(fr), t_xy));
+      _mm_store_sd(fr + 2, _mm_add_sd(_mm_load_sd(fr + 2), t_z));
+      if constexpr (kReaction) {
+        double* fp = at(partner[m]);
+        _mm_storeu_pd(fp, _mm_sub_pd(_mm_loadu_pd(fp), t_xy));
+        _mm_store_sd(fp + 2, _mm_sub_sd(_mm_load_sd(fp + 2), t_z));
+      }
+    }
+#else
     Vec3 elsewhere{};
     for (std::size_t m = 0; m < count; ++m) {
-      const Vec3 t = Vec3{dx[m], dy[m], dz[m]} * scale[m];
+      const Vec3 t = Vec3{dxy[2 * m], dxy[2 * m + 1], dz[m]} * scale[m];
       if constexpr (kTeam) {
         (row[m] == kElsewhere ? elsewhere : force[row[m]]) += t;
         (partner[m] == kElsewhere ? elsewhere : force[partner[m]]) -= t;
@@ -63,6 +85,7 @@ struct ContactBuffer {
         if constexpr (kReaction) force[partner[m]] -= t;
       }
     }
+#endif
     count = 0;
   }
 };
@@ -116,13 +139,12 @@ inline void walk(const PairArrays& a, const PeriodicBox& box, std::uint32_t k_be
                                                 l_z, h_z, ml_z, mh_z);
     const __m128d sq = _mm_mul_pd(d_xy, d_xy);
     const double r2 = (_mm_cvtsd_f64(sq) + _mm_cvtsd_f64(_mm_unpackhi_pd(sq, sq))) + _mm_cvtsd_f64(_mm_mul_sd(d_z, d_z));
-    _mm_store_sd(buf.dx + c, d_xy);
-    _mm_storeh_pd(buf.dy + c, d_xy);
+    _mm_storeu_pd(buf.dxy + 2 * c, d_xy);
     _mm_store_sd(buf.dz + c, d_z);
 #else
     const Vec3 d = box.min_image(a.position[i] - a.position[j]);
     const double r2 = dot(d, d);
-    buf.dx[c] = d.x, buf.dy[c] = d.y, buf.dz[c] = d.z;
+    buf.dxy[2 * c] = d.x, buf.dxy[2 * c + 1] = d.y, buf.dz[c] = d.z;
 #endif
     const double reach = a.radius[i] + a.radius[j];
     buf.r2[c] = r2, buf.reach[c] = reach, buf.k_n[c] = a.k_table[a.species[i] * a.species_count + a.species[j]];
