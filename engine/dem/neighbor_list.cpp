@@ -33,12 +33,14 @@ std::pair<std::size_t, std::size_t> share_of(const Segments& runs, std::size_t r
 
 // x rounded to float and back. GCC 12's SLP vectorizer dropped the round trip of three such
 // conversions in a row (-O2 and above; -fno-tree-slp-vectorize kept it), so that row i tested
-// its candidates from its exact position instead of its float copy: the empty asm makes the
-// float a value the optimiser must produce.
+// its candidates from its exact position instead of its float copy: the float must be a value
+// the optimiser produces (an empty asm on an SSE register; elsewhere a volatile).
 double round_to_float(double x) {
+#if defined(__GNUC__) && (defined(__x86_64__) || defined(__i386__))
   float f = static_cast<float>(x);
-#if defined(__GNUC__)
   asm("" : "+x"(f));
+#else
+  volatile float f = static_cast<float>(x);
 #endif
   return static_cast<double>(f);
 }

@@ -381,8 +381,10 @@ TEST_P(ListKinds, ListsExactlyThePairsWithinTheCutOfTheFloatCopyAtItsEdge) {
   // (differenced in double, minimum image) is under (R_a + skin + margin) + R_b, the radii as
   // floats. Pairs are placed within 1e-6 to 1e-9 of that cut, on either side, inside the box and
   // through its faces and corners, in a box of unit scale and in one of the paper's (edges of
-  // 1e-5 m), where a float prefilter without enough slack drops some of the inner ones.
-  for (const double unit : {1.0, 2.5e-7}) {
+  // 1e-5 m), where a float prefilter without enough slack drops some of the inner ones, and in
+  // one of 4e-18 m, below the lengths the float stage takes (the scan then tests every
+  // candidate exactly).
+  for (const double unit : {1.0, 2.5e-7, 1e-19}) {
     const PeriodicBox box = PeriodicBox::cube(44.0 * unit);
     const double radius[2] = {1.0 * unit, 0.5 * unit}, skin = 0.1 * unit;
     NeighborList list(skin, GetParam());
@@ -419,8 +421,10 @@ TEST_P(ListKinds, ListsExactlyThePairsWithinTheCutOfTheFloatCopyAtItsEdge) {
     std::size_t listed_pairs = 0, at_edge = 0;
     for (std::uint32_t i = 0; i < st.size(); ++i)
       for (std::uint32_t j = i + 1; j < st.size(); ++j) {
+        // Through volatiles: GCC 12 dropped such a round trip in the scan (neighbor_list.cpp).
         auto as_float = [](Vec3 v) {
-          return Vec3{static_cast<float>(v.x), static_cast<float>(v.y), static_cast<float>(v.z)};
+          volatile float x = static_cast<float>(v.x), y = static_cast<float>(v.y), z = static_cast<float>(v.z);
+          return Vec3{x, y, z};
         };
         const Vec3 d = box.min_image(as_float(st.position[i]) - as_float(st.position[j]));
         const double cut = std::max(cut_of(st.species[i], st.species[j]), cut_of(st.species[j], st.species[i]));
