@@ -222,7 +222,7 @@ inline void compute_forces(StepContext& ctx, NoShear) {
     return;
   }
   const ForceShares& shares = ctx.neighbors.force_shares();
-  if (shares.team == 1 || shares.team != team_size_now() || shares.thread_of_block.size() * kForceRows < n) {
+  if (!shares.split_now(n)) {
     detail::half_all(ctx);
     return;
   }

@@ -158,6 +158,35 @@ StepSums integrate(StepContext& ctx, const Damping& damping, std::vector<StepSum
   ParticleState& s = ctx.state;
   const double dt = ctx.dt;
   const PeriodicBox& box = ctx.box;
+  if constexpr (!kEnergy) {
+    // Without the kinetic energy the only sum is the largest speed, a maximum: the same in any
+    // split. So the unchecked steps (all but one in kEnergyEvery) update each thread's own
+    // particles, those of its force shares: the forces it wrote and the positions its rows read
+    // next stay in its cache, where the fixed reduction blocks (1024 particles) cut each species
+    // elsewhere and handed those lines to the other core every step.
+    const ForceShares& shares = ctx.neighbors.force_shares();
+    if (!s.has_rotation() && shares.split_now(s.size())) {
+      const int team = shares.team;
+      scratch.assign(static_cast<std::size_t>(team), StepSums{});
+#pragma omp parallel num_threads(team)
+      {
+#ifdef _OPENMP
+        const int first = omp_get_thread_num(), stride = omp_get_num_threads();
+#else
+        const int first = 0, stride = 1;
+#endif
+        for (int t = first; t < team; t += stride) {
+          StepSums mine;
+          for (const ForceShares::Rows& r : shares.rows[static_cast<std::size_t>(t)])
+            mine += detail::integrate_block<false, false>(s, box, damping, dt, r.begin, r.end);
+          scratch[static_cast<std::size_t>(t)] = mine;
+        }
+      }
+      StepSums all;
+      for (const StepSums& p : scratch) all += p;
+      return all;
+    }
+  }
   if (s.has_rotation())
     return blocked_reduce(s.size(), StepSums{}, scratch, ctx.neighbors.runs(), [&](std::size_t begin, std::size_t end) {
       return detail::integrate_block<true, kEnergy>(s, box, damping, dt, begin, end);

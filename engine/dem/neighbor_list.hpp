@@ -65,6 +65,12 @@ struct ForceShares {
   std::vector<std::vector<Rows>> rows;                 // per thread: its stretches, ascending
   std::vector<std::vector<std::uint32_t>> foreign;     // per thread: entries, ascending
   bool mine(std::size_t particle, int t) const { return thread_of_block[particle / kForceRows] == t; }
+  // A team of more than one, the team a parallel region opened now gets, and shares covering all
+  // n particles: the force pass splits by these shares (and the unchecked update follows them);
+  // otherwise one thread does it all.
+  bool split_now(std::size_t n) const {
+    return team > 1 && team == team_size_now() && thread_of_block.size() * kForceRows >= n;
+  }
   std::size_t memory_bytes() const;
 };
 

@@ -72,7 +72,9 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   const std::vector<int> update = block_threads(n, vem::dem::kReductionBlock, vem::dem::reduction_cost_before, list.runs(),
                                                 vem::dem::reduction_min_blocks(n), threads);
   auto fp = [&](std::size_t i) { return static_cast<int>(shares.thread_of_block[i / vem::dem::kForceRows]); };
-  auto up = [&](std::size_t i) { return update[i / vem::dem::kReductionBlock]; };
+  // The update of the steps that sum no kinetic energy (all but one in kEnergyEvery) follows the
+  // force shares when they split (integrator.hpp); the others, the reduction's blocks.
+  auto up = [&](std::size_t i) { return shares.team > 1 ? fp(i) : update[i / vem::dem::kReductionBlock]; };
 
   const std::size_t vec3 = sizeof(vem::dem::Vec3);
   Lines position((n * vec3 + kLine - 1) / kLine), force((n * vec3 + kLine - 1) / kLine);

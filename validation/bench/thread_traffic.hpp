@@ -2,8 +2,10 @@
 // The cache lines one step hands from one thread to another, counted on a model of the step.
 //
 // Each threaded pass of a frictionless step gives every block of particles to one thread (the
-// engine's own split: parallel_for_blocks for the update, the list's ForceShares for the forces):
-//   update (blocks of 1024):       reads F_i; writes x_i, v_i;
+// engine's own split: the list's ForceShares for the forces and for the update of a step that
+// sums no kinetic energy; parallel_for_blocks for the update of the others):
+//   update (as the force shares on the steps without the kinetic energy, 63 in 64; blocks of
+//   1024 on the others): reads F_i; writes x_i, v_i;
 //   forces (rows, blocks of 64):   reads x_i and x_j of each entry of its rows and of each foreign
 //                                  entry (another thread's row, its partner); writes F of its own
 //                                  particles only.
