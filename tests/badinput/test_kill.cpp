@@ -83,8 +83,14 @@ TEST(Kill, RunKilledAtRandomMomentsResumesToTheSameCurve) {
   const std::string base = vem::testing::scratch("kill_run");
   const std::string scene = base + "/scene.json";
   std::ofstream(scene) << kScene;
+  const auto started = Clock::now();
   const auto whole = run_child({VEM_BINARY, "run", scene, "-o", base + "/whole", "--quiet", "-j", "1"}, base + "/whole", 300);
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  // The random kills wait at most an eighth of a whole run: a wait drawn from a fixed range
+  // (it was 50 - 1500 ms) outlasted the rest of a run that takes under 1.5 s, which then
+  // ended before its third kill.
+  const int whole_ms = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - started).count());
+  const int longest_wait_ms = std::max(20, whole_ms / 8);
   const auto reference = physics_rows(base + "/whole/curve.csv");
   ASSERT_GT(reference.size(), 100u);
 
@@ -135,7 +141,7 @@ TEST(Kill, RunKilledAtRandomMomentsResumesToTheSameCurve) {
         ++after_checkpoint;
       }
     } else {
-      const int ms = std::uniform_int_distribution<int>(50, 1500)(rng);
+      const int ms = std::uniform_int_distribution<int>(10, longest_wait_ms)(rng);
       const auto until = Clock::now() + std::chrono::milliseconds(ms);
       while (!(ended = exited(pid, status)) && Clock::now() < until) std::this_thread::sleep_for(std::chrono::milliseconds(1));
       if (!ended && kill_and_reap(pid, false)) ++kills;
