@@ -168,20 +168,12 @@ StepSums integrate(StepContext& ctx, const Damping& damping, std::vector<StepSum
     if (!s.has_rotation() && shares.split_now(s.size())) {
       const int team = shares.team;
       scratch.assign(static_cast<std::size_t>(team), StepSums{});
-#pragma omp parallel num_threads(team)
-      {
-#ifdef _OPENMP
-        const int first = omp_get_thread_num(), stride = omp_get_num_threads();
-#else
-        const int first = 0, stride = 1;
-#endif
-        for (int t = first; t < team; t += stride) {
-          StepSums mine;
-          for (const ForceShares::Rows& r : shares.rows[static_cast<std::size_t>(t)])
-            mine += detail::integrate_block<false, false>(s, box, damping, dt, r.begin, r.end);
-          scratch[static_cast<std::size_t>(t)] = mine;
-        }
-      }
+      for_each_member(team, [&](int t) {
+        StepSums mine;
+        for (const ForceShares::Rows& r : shares.rows[static_cast<std::size_t>(t)])
+          mine += detail::integrate_block<false, false>(s, box, damping, dt, r.begin, r.end);
+        scratch[static_cast<std::size_t>(t)] = mine;
+      });
       StepSums all;
       for (const StepSums& p : scratch) all += p;
       return all;

@@ -427,20 +427,12 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
   // Each thread gathers its own (its first touch puts them in its memory); a smaller team than
   // asked (inside another parallel region) shares the work out.
   const std::size_t entries = indices.size();
-#pragma omp parallel num_threads(team)
-  {
-#ifdef _OPENMP
-    const int first = omp_get_thread_num(), stride = omp_get_num_threads();
-#else
-    const int first = 0, stride = 1;
-#endif
-    for (int t = first; t < team; t += stride) {
-      auto& f = out.foreign[static_cast<std::size_t>(t)];
-      f.clear();
-      for (std::size_t k = 0; k < entries; ++k)
-        if (out.mine(indices[k], t) && !out.mine(owners[k], t)) f.push_back(static_cast<std::uint32_t>(k));
-    }
-  }
+  for_each_member(team, [&](int t) {
+    auto& f = out.foreign[static_cast<std::size_t>(t)];
+    f.clear();
+    for (std::size_t k = 0; k < entries; ++k)
+      if (out.mine(indices[k], t) && !out.mine(owners[k], t)) f.push_back(static_cast<std::uint32_t>(k));
+  });
 }
 
 std::size_t ForceShares::memory_bytes() const {

@@ -29,6 +29,22 @@ inline int team_size_now() {
 #endif
 }
 
+// body(t) for every member t in [0, team) of a team split (ForceShares), each in a parallel
+// region of `team` threads; a smaller team than asked (inside another parallel region) shares
+// the members out, so every t runs exactly once whatever came.
+template <class Body>
+void for_each_member(int team, Body&& body) {
+#pragma omp parallel num_threads(team)
+  {
+#ifdef _OPENMP
+    const int first = omp_get_thread_num(), stride = omp_get_num_threads();
+#else
+    const int first = 0, stride = 1;
+#endif
+    for (int t = first; t < team; t += stride) body(t);
+  }
+}
+
 // body(i) for i in [0, n), in parallel when n >= min_parallel (a loop over blocks of particles
 // passes kParallelMin / block size).
 template <class Body>
