@@ -1,5 +1,6 @@
 # engine/dem: the DEM core (depends on nothing above it).
 add_library(vem_dem STATIC
+  dem/contact_scales.cpp
   dem/fire.cpp
   dem/inertia.cpp
   dem/neighbor_list.cpp

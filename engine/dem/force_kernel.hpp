@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "contact_laws.hpp"
+#include "contact_scales.hpp"
 #include "parallel.hpp"
 #include "step_context.hpp"
 #include "tight_resize.hpp"
@@ -26,8 +27,8 @@ namespace vem::dem {
 // would pay a mispredicted exit per row, at 2 - 7 entries a row as much as the arithmetic) into a
 // small buffer, and the buffer is flushed in two plain loops:
 //   1. geometry of every entry; contacts are appended to the buffer without a branch;
-//   2. k (reach - r) / r for the buffered contacts: a loop the compiler vectorises (sqrtpd,
-//      divpd: two contacts per divider operation, IEEE-exact like the scalar ones);
+//   2. k (reach - r) / r for the buffered contacts, as many at once as the CPU's widest vector
+//      register holds (contact_scales.hpp: IEEE-exact at any width, so the same bits);
 //   3. each contact's term d s is added to its row and subtracted from its partner (a half list:
 //      one pass, each pair evaluated once), in entry order.
 // So every particle's force is the sum, from +0 and in entry order, of the terms of the entries
@@ -45,15 +46,13 @@ struct ContactBuffer {
   std::uint32_t row[kCapacity];      // particle that gets +d s, or kElsewhere
   std::uint32_t partner[kCapacity];  // particle that gets -d s, or kElsewhere
   std::size_t count = 0;
+  VectorWidth width = widest_here();  // the divider loop's (contact_scales.hpp: the same bits at any)
 
   // With kTeam, a row or partner may be kElsewhere (its term goes to a scratch sum); without
   // kReaction (a full list) partners take nothing.
   template <bool kTeam, bool kReaction>
   void flush(Vec3* force) {
-    for (std::size_t m = 0; m < count; ++m) {
-      const double r = std::sqrt(r2[m]);
-      scale[m] = LinearNormal::force(k_n[m], reach[m] - r) / r;
-    }
+    contact_scales(width, r2, reach, k_n, scale, count);
 #if defined(VEM_HAVE_DOUBLE2)
     // The same products, sums and differences per component as the scalar form below, (x, y)
     // in the lanes of one register: the same bits.
@@ -129,9 +128,11 @@ inline void walk(const PairArrays& a, const PeriodicBox& box, std::uint32_t k_be
   const __m128d ml_xy = _mm_xor_pd(l_xy, sign), mh_xy = _mm_xor_pd(h_xy, sign);
   const __m128d ml_z = _mm_xor_pd(l_z, sign), mh_z = _mm_xor_pd(h_z, sign);
 #endif
+  // The count in a register: kept in the buffer, the compiler stored and reloaded it per entry
+  // (a store-to-load round trip on the loop's one carried chain).
+  std::size_t c = buf.count;
   for (std::uint32_t k = k_begin; k < k_end; ++k) {
     const std::uint32_t i = a.owners[k], j = a.indices[k];
-    const std::size_t c = buf.count;
 #if defined(VEM_HAVE_DOUBLE2)
     const __m128d d_xy = PeriodicBox::fold_lanes(_mm_sub_pd(_mm_loadu_pd(x + 3 * i), _mm_loadu_pd(x + 3 * j)), l_xy,
                                                  h_xy, ml_xy, mh_xy);
@@ -150,9 +151,14 @@ inline void walk(const PairArrays& a, const PeriodicBox& box, std::uint32_t k_be
     buf.r2[c] = r2, buf.reach[c] = reach, buf.k_n[c] = a.k_table[a.species[i] * a.species_count + a.species[j]];
     buf.row[c] = row_of(i);
     buf.partner[c] = partner_of(j);
-    buf.count += static_cast<std::size_t>((r2 < reach * reach) & (r2 > 0.0));
-    if (buf.count == ContactBuffer::kCapacity) buf.flush<kTeam, kReaction>(a.force);
+    c += static_cast<std::size_t>((r2 < reach * reach) & (r2 > 0.0));
+    if (c == ContactBuffer::kCapacity) {
+      buf.count = c;
+      buf.flush<kTeam, kReaction>(a.force);
+      c = 0;
+    }
   }
+  buf.count = c;
 }
 
 // Full list, one block of rows: each row sums its own entries.
