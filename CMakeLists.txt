@@ -18,6 +18,10 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # No code reads errno after a math call; without this flag every sqrt carries a branch to the
 # library's error path. Results are unchanged (IEEE sqrt either way).
 add_compile_options(-fno-math-errno)
+# No product fused into a sum (GCC fuses by default, also under -std=c++20, wherever FMA is
+# there): the kernels compiled for AVX-512 at run time (engine/dem/vector_width.hpp) must give the
+# generic build's bits. Without FMA (the generic x86-64 build) this changes nothing.
+add_compile_options(-ffp-contract=off)
 if(VEM_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -9,6 +9,7 @@ add_library(vem_dem STATIC
   dem/stepper.cpp
   dem/subnormals.cpp
   dem/system.cpp
+  dem/vector_width.cpp
 )
 target_include_directories(vem_dem PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(vem_dem PUBLIC OpenMP::OpenMP_CXX)

@@ -4,9 +4,8 @@
 
 #include "contact_laws.hpp"
 
-#if defined(__GNUC__) && defined(__x86_64__)
+#if defined(VEM_HAVE_X86_WIDTHS)
 #include <immintrin.h>
-#define VEM_HAVE_WIDE_X86 1
 #endif
 
 namespace vem::dem {
@@ -22,7 +21,7 @@ void scales_scalar(const double* r2, const double* reach, const double* k_n, dou
   }
 }
 
-#if defined(VEM_HAVE_WIDE_X86)
+#if defined(VEM_HAVE_X86_WIDTHS)
 void scales_sse2(const double* r2, const double* reach, const double* k_n, double* scale, std::size_t count) {
   std::size_t m = 0;
   for (; m + 2 <= count; m += 2) {
@@ -61,41 +60,10 @@ __attribute__((target("avx512f"))) void scales_avx512(const double* r2, const do
 
 }  // namespace
 
-std::string_view to_string(VectorWidth w) {
-  switch (w) {
-    case VectorWidth::scalar: return "scalar";
-    case VectorWidth::sse2: return "sse2";
-    case VectorWidth::avx: return "avx";
-    case VectorWidth::avx512: return "avx512";
-  }
-  return "?";
-}
-
-bool runs_here(VectorWidth w) {
-  switch (w) {
-    case VectorWidth::scalar: return true;
-#if defined(VEM_HAVE_WIDE_X86)
-    // GCC's checks read CPUID and, for AVX and AVX-512, whether the OS saves those registers.
-    case VectorWidth::sse2: return true;
-    case VectorWidth::avx: return __builtin_cpu_supports("avx");
-    case VectorWidth::avx512: return __builtin_cpu_supports("avx512f");
-#else
-    default: return false;
-#endif
-  }
-  return false;
-}
-
-VectorWidth widest_here() {
-  for (VectorWidth w : {VectorWidth::avx512, VectorWidth::avx, VectorWidth::sse2})
-    if (runs_here(w)) return w;
-  return VectorWidth::scalar;
-}
-
 void contact_scales(VectorWidth w, const double* r2, const double* reach, const double* k_n, double* scale,
                     std::size_t count) {
   switch (w) {
-#if defined(VEM_HAVE_WIDE_X86)
+#if defined(VEM_HAVE_X86_WIDTHS)
     case VectorWidth::avx512: return scales_avx512(r2, reach, k_n, scale, count);
     case VectorWidth::avx: return scales_avx(r2, reach, k_n, scale, count);
     case VectorWidth::sse2: return scales_sse2(r2, reach, k_n, scale, count);

@@ -4,25 +4,13 @@
 // divider unit, which on some CPUs takes as many doubles at once as the widest vector register
 // holds: on the 2-core AMD EPYC here a 512-bit register's eight contacts cost what an SSE2
 // register's two did (docs/performance.md). Square root, division, multiplication and
-// subtraction are correctly rounded in IEEE 754 at any vector width, and the loop has no sum to
-// reorder and no product to fuse, so every width gives the same bits; which one runs is chosen
-// from the CPU at run time, and the results (and the cached cases) stay those of the generic
-// x86-64 build.
+// subtraction are correctly rounded at any vector width and the loop has no sum to reorder and
+// no product to fuse: every width gives the same bits (vector_width.hpp).
 #include <cstddef>
-#include <string_view>
+
+#include "vector_width.hpp"
 
 namespace vem::dem {
-
-enum class VectorWidth : unsigned char {
-  scalar,  // one contact at a time (any CPU)
-  sse2,    // two (x86-64)
-  avx,     // four (x86 with AVX, the OS saving its registers)
-  avx512,  // eight (x86 with AVX-512F, likewise)
-};
-
-std::string_view to_string(VectorWidth w);
-bool runs_here(VectorWidth w);  // this CPU and OS can run it
-VectorWidth widest_here();      // the widest one that does
 
 // scale[m] = k_n[m] (reach[m] - sqrt(r2[m])) / sqrt(r2[m]) for m < count, with `w` (which must run
 // here). The arrays may be unaligned; scale may not overlap the others.
