@@ -22,6 +22,9 @@ add_compile_options(-fno-math-errno)
 # there): the kernels compiled for AVX-512 at run time (engine/dem/vector_width.hpp) must give the
 # generic build's bits. Without FMA (the generic x86-64 build) this changes nothing.
 add_compile_options(-ffp-contract=off)
+# GCC notes the passing of 256-bit vectors at the end of every file that instantiates a damping
+# policy for them (engine/dem/double4.hpp); they are always inlined and never cross a call.
+add_compile_options(-Wno-psabi)
 if(VEM_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -32,7 +32,7 @@ void scales_sse2(const double* r2, const double* reach, const double* k_n, doubl
   scales_scalar(r2 + m, reach + m, k_n + m, scale + m, count - m);
 }
 
-__attribute__((target("avx"))) void scales_avx(const double* r2, const double* reach, const double* k_n, double* scale,
+__attribute__((target("avx2"))) void scales_avx2(const double* r2, const double* reach, const double* k_n, double* scale,
                                                std::size_t count) {
   std::size_t m = 0;
   for (; m + 4 <= count; m += 4) {
@@ -65,7 +65,7 @@ void contact_scales(VectorWidth w, const double* r2, const double* reach, const 
   switch (w) {
 #if defined(VEM_HAVE_X86_WIDTHS)
     case VectorWidth::avx512: return scales_avx512(r2, reach, k_n, scale, count);
-    case VectorWidth::avx: return scales_avx(r2, reach, k_n, scale, count);
+    case VectorWidth::avx2: return scales_avx2(r2, reach, k_n, scale, count);
     case VectorWidth::sse2: return scales_sse2(r2, reach, k_n, scale, count);
 #endif
     default: return scales_scalar(r2, reach, k_n, scale, count);

@@ -10,7 +10,8 @@
 // The viscous term is explicit (uses v(n-1/2)), not semi-implicit. LIGGGHTS equivalent of the
 // viscous policy: fix viscous with gamma scaled per type as 2 zeta m_type / t0.
 // Each acceleration is a template over the number type: a double, or two lanes of the update's
-// flat loop (double2.hpp). One formula for both, so both give the same bits.
+// flat loops (double2.hpp, double4.hpp). One formula for all, so all give the same bits; always
+// inlined, so that a 256-bit lane type never crosses a call (double4.hpp).
 #include "double2.hpp"
 
 namespace vem::dem {
@@ -18,14 +19,14 @@ namespace vem::dem {
 struct NoDamping {
   static constexpr const char* kName = "none";
   template <class Real>
-  Real acceleration(Real f, Real /*v*/, Real inv_mass) const { return f * inv_mass; }
+  [[gnu::always_inline]] Real acceleration(Real f, Real /*v*/, Real inv_mass) const { return f * inv_mass; }
 };
 
 struct LocalDamping {
   static constexpr const char* kName = "local";
   double d = 0.7;  // dimensionless
   template <class Real>
-  Real acceleration(Real f, Real v, Real inv_mass) const {
+  [[gnu::always_inline]] Real acceleration(Real f, Real v, Real inv_mass) const {
     // d |F| sgn(v) as d |F| with the sign of v, masked to +0 where v is +-0: the very value of
     // the product with sgn(v) in {-1, 0, 1} (d |F| >= 0), in a few bit operations. No branch:
     // particles that never touched keep v = 0 among those that move. GCC turned the product's
@@ -39,7 +40,7 @@ struct ViscousDamping {
   static constexpr const char* kName = "viscous";
   double rate = 0.0;  // 1/s, 2 zeta / t0
   template <class Real>
-  Real acceleration(Real f, Real v, Real inv_mass) const {
+  [[gnu::always_inline]] Real acceleration(Real f, Real v, Real inv_mass) const {
     return f * inv_mass - Real(rate) * v;
   }
 };

@@ -18,6 +18,7 @@
 
 #include "damping.hpp"
 #include "double2.hpp"
+#include "double4.hpp"
 #include "parallel.hpp"
 #include "step_context.hpp"
 
@@ -92,13 +93,57 @@ void integrate_pairs(const Damping& damping, const double dt, const PeriodicBox&
 }
 #endif
 
+#if defined(VEM_HAVE_DOUBLE4)
+// integrate_pairs four particles at a time where the CPU has AVX2, without the kinetic energy
+// (the steps that check it take integrate_pairs): particles i .. i + 3 are three 256-bit
+// registers of the flat array, (x_i, y_i, z_i, x_i+1), (y_i+1, z_i+1, x_i+2, y_i+2) and
+// (z_i+2, x_i+3, y_i+3, z_i+3), with 1/m and the edges arranged to match. The same operations
+// lane by lane as integrate_pairs (Double4: double4.hpp), and each particle's |v|^2 formed as
+// (x^2 + y^2) + z^2: the same bits.
+template <class Damping>
+__attribute__((target("avx2"))) void integrate_quads(const Damping& damping, const double dt, const PeriodicBox& box,
+                                                     const double* __restrict inv_mass, const double* __restrict force,
+                                                     double* __restrict velocity, double* __restrict position,
+                                                     std::size_t begin, std::size_t quads, double& speed_squared) {
+  using V = Double4::V;
+  using M = Double4::M;
+  const Vec3 l = box.edges();
+  const Double4 edge[3] = {Double4(l.x, l.y, l.z, l.x), Double4(l.y, l.z, l.x, l.y), Double4(l.z, l.x, l.y, l.z)};
+  const Double4 step(dt);
+  V fastest{0.0, 0.0, 0.0, 0.0};
+  for (std::size_t q = 0; q < quads; ++q) {
+    const std::size_t i = begin + 4 * q;
+    const V m = Double4::load(inv_mass + i).v;  // (1/m_i, ..., 1/m_i+3)
+    const Double4 im[3] = {Double4(__builtin_shuffle(m, M{0, 0, 0, 1})), Double4(__builtin_shuffle(m, M{1, 1, 2, 2})),
+                           Double4(__builtin_shuffle(m, M{2, 3, 3, 3}))};
+    V sq[3];
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t at = 3 * i + 4 * static_cast<std::size_t>(k);
+      const Double4 v = Double4::load(velocity + at);
+      const Double4 n = v + step * damping.acceleration(Double4::load(force + at), v, im[k]);
+      sq[k] = (n * n).v;
+      n.store(velocity + at);
+      wrap_lanes(Double4::load(position + at) + n * step, edge[k]).store(position + at);
+    }
+    // Lanes by particle: x^2 at 0, 3 | 6 | 9 of the twelve, y^2 at 1 | 4, 7 | 10, z^2 at 2 | 5 | 8, 11.
+    const V x2 = __builtin_shuffle(__builtin_shuffle(sq[0], sq[1], M{0, 3, 6, 6}), sq[2], M{0, 1, 2, 5});
+    const V y2 = __builtin_shuffle(__builtin_shuffle(sq[0], sq[1], M{1, 4, 7, 7}), sq[2], M{0, 1, 2, 6});
+    const V z2 = __builtin_shuffle(__builtin_shuffle(sq[0], sq[1], M{2, 5, 5, 5}), sq[2], M{0, 1, 4, 7});
+    const V s = (x2 + y2) + z2;
+    fastest = s > fastest ? s : fastest;  // keeps the running value where s is NaN, as max does
+  }
+  for (int k = 0; k < 4; ++k) speed_squared = std::max(speed_squared, fastest[k]);
+}
+#endif
+
 // One block of the update. Rotation is a template argument, so the translational loop carries
 // no test and keeps its sums in registers. Copies of dt, the box and the damping, and
 // unaliased pointers: a store to a velocity or a position (doubles) could otherwise alias any of
 // them, and the compiler reloaded each for every particle. Scalars are read member by member
 // (a Vec3 copied whole went through the stack). The arithmetic, and its order, is that of the
-// formulas above: the bits do not change. Without rotation, pairs of particles go through
-// integrate_pairs (where SSE2 is there) and an odd one through the scalar loop.
+// formulas above: the bits do not change. Without rotation, particles go four at a time through
+// integrate_quads (where AVX2 is there, at unchecked steps), then pairs through integrate_pairs
+// (where SSE2 is there) and an odd one through the scalar loop.
 template <bool kRotation, bool kEnergy, class Damping>
 StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damping& damping_in, const double dt,
                          std::size_t begin, std::size_t end) {
@@ -111,6 +156,17 @@ StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damp
   Vec3* __restrict position = s.position.data();
   double twice_ke = 0.0;
   double speed_squared = 0.0;
+#if defined(VEM_HAVE_DOUBLE4)
+  if constexpr (!kRotation && !kEnergy) {
+    if (static_cast<int>(widest_here()) >= static_cast<int>(VectorWidth::avx2)) {
+      const std::size_t quads = (end - begin) / 4;
+      integrate_quads(damping, dt, box, inv_mass, reinterpret_cast<const double*>(force),
+                      reinterpret_cast<double*>(velocity), reinterpret_cast<double*>(position), begin, quads,
+                      speed_squared);
+      begin += 4 * quads;
+    }
+  }
+#endif
 #if defined(VEM_HAVE_DOUBLE2)
   if constexpr (!kRotation) {
     const std::size_t pairs = (end - begin) / 2;

@@ -3,7 +3,7 @@
 // generic x86-64 (SSE2); a kernel whose every operation is correctly rounded lane by lane
 // (addition, subtraction, multiplication, division, square root: no sum reordered, no product
 // fused, which -ffp-contract=off guarantees) gives the same bits at any width, so it may also be
-// compiled for AVX or AVX-512 (a target attribute) and pick the widest the CPU runs. Results,
+// compiled for AVX2 or AVX-512 (a target attribute) and pick the widest the CPU runs. Results,
 // and the cached cases, then stay those of the generic build on every machine.
 #include <string_view>
 
@@ -16,7 +16,7 @@ namespace vem::dem {
 enum class VectorWidth : unsigned char {
   scalar,  // one double at a time (any CPU)
   sse2,    // two (x86-64)
-  avx,     // four (x86 with AVX, the OS saving its registers)
+  avx2,    // four (x86 with AVX2, the OS saving its registers)
   avx512,  // eight, and masked 256-bit operations (AVX-512F and VL, likewise)
 };
 

@@ -33,7 +33,7 @@ struct Contacts {
 
 std::vector<VectorWidth> widths_here() {
   std::vector<VectorWidth> out;
-  for (VectorWidth w : {VectorWidth::scalar, VectorWidth::sse2, VectorWidth::avx, VectorWidth::avx512})
+  for (VectorWidth w : {VectorWidth::scalar, VectorWidth::sse2, VectorWidth::avx2, VectorWidth::avx512})
     if (runs_here(w)) out.push_back(w);
   return out;
 }

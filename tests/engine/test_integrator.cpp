@@ -1,8 +1,9 @@
 // The leapfrog update against its formulas, written out here one particle at a time:
 //   v(n+1/2) = v(n-1/2) + dt * a(F, v, 1/m),  x(n+1) = wrap(x(n) + v(n+1/2) dt),
 //   K = sum over fixed blocks of 1024 particles, in particle order, of (|v_mean|^2 / (1/m)) / 2,
-// and the largest |v(n+1/2)|^2. The engine runs two particles at a time where SSE2 is there
-// (integrator.hpp); it must give these very bits, zeros' signs and wrapped edges included.
+// and the largest |v(n+1/2)|^2. The engine runs four particles at a time where AVX2 is there (at
+// the steps without the energy) and two at a time where SSE2 is (integrator.hpp); it must give
+// these very bits, zeros' signs and wrapped edges included.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -135,9 +136,11 @@ void expect_same_bits(std::size_t n, const Damping& damping) {
 
 TEST(Integrator, TwoAtATimeGivesTheFormulasBitsForEveryDampingAndEveryTail) {
   // With the kinetic energy and without it.
-  // 1 and 3: a lone particle and a pair plus one; 2053: two full blocks and a tail of 5;
-  // 5121: enough particles for the threaded loop (kParallelMin), ending in an odd block.
-  for (const std::size_t n : {std::size_t{1}, std::size_t{3}, std::size_t{2053}, std::size_t{5121}}) {
+  // 1 and 3: a lone particle and a pair plus one; 4 and 7: four, and four, a pair and one;
+  // 2053: two full blocks and a tail of 5; 5121: enough particles for the threaded loop
+  // (kParallelMin), ending in an odd block.
+  for (const std::size_t n : {std::size_t{1}, std::size_t{3}, std::size_t{4}, std::size_t{7}, std::size_t{2053},
+                              std::size_t{5121}}) {
     expect_same_bits<true>(n, NoDamping{});
     expect_same_bits<true>(n, LocalDamping{0.7});
     expect_same_bits<true>(n, ViscousDamping{40.0});
@@ -147,21 +150,28 @@ TEST(Integrator, TwoAtATimeGivesTheFormulasBitsForEveryDampingAndEveryTail) {
   }
 }
 
-TEST(Integrator, TwoAtATimeKeepsTheSpeedOfAParticleAfterANaN) {
-  // std::max(running, NaN) keeps the running value; the two-lane max must do the same (the
-  // blow-up check reads the kinetic energy, which is NaN either way).
-  Fixture engine(4), reference(4);
-  engine.state.force[1].y = reference.state.force[1].y = std::numeric_limits<double>::quiet_NaN();
-  NeighborList list(1e-4, ListKind::half);
-  list.build(engine.state, engine.box);
-  const PairTable pairs;
-  StepContext ctx{engine.state, engine.box, pairs, list, engine.dt};
-  std::vector<StepSums> scratch;
-  const StepSums got = integrate(ctx, ViscousDamping{1.0}, scratch);
-  const StepSums want = reference_update(reference.state, ViscousDamping{1.0}, reference.dt);
-  EXPECT_TRUE(std::isnan(got.kinetic_energy));
-  EXPECT_EQ(bits(got.speed_squared), bits(want.speed_squared));
-  EXPECT_FALSE(std::isnan(got.speed_squared));
+TEST(Integrator, TwoAndFourAtATimeKeepTheSpeedOfAParticleAfterANaN) {
+  // std::max(running, NaN) keeps the running value; the two- and four-lane maxima must do the
+  // same (the blow-up check reads the kinetic energy, which is NaN either way). With the energy
+  // two at a time; without it four at a time, where AVX2 is there.
+  for (const bool energy : {true, false}) {
+    Fixture engine(9), reference(9);
+    for (const std::size_t i : {1u, 6u})
+      engine.state.force[i].y = reference.state.force[i].y = std::numeric_limits<double>::quiet_NaN();
+    NeighborList list(1e-4, ListKind::half);
+    list.build(engine.state, engine.box);
+    const PairTable pairs;
+    StepContext ctx{engine.state, engine.box, pairs, list, engine.dt};
+    std::vector<StepSums> scratch;
+    const StepSums got = energy ? integrate<true>(ctx, ViscousDamping{1.0}, scratch)
+                                : integrate<false>(ctx, ViscousDamping{1.0}, scratch);
+    const StepSums want = reference_update(reference.state, ViscousDamping{1.0}, reference.dt);
+    if (energy) {
+      EXPECT_TRUE(std::isnan(got.kinetic_energy));
+    }
+    EXPECT_EQ(bits(got.speed_squared), bits(want.speed_squared)) << (energy ? "with" : "without") << " the energy";
+    EXPECT_FALSE(std::isnan(got.speed_squared));
+  }
 }
 
 }  // namespace
