@@ -9,8 +9,13 @@
 
 #include "vector_width.hpp"
 
-#if defined(VEM_HAVE_X86_WIDTHS)
+// GCC only: Clang rejects a 256-bit vector argument to a function not compiled for AVX even
+// where it is inlined (the default-target helpers below, called from integrate_quads), so a
+// Clang build (the scene parser's fuzzer) takes integrate_pairs: the same bits.
+#if defined(VEM_HAVE_X86_WIDTHS) && !defined(__clang__)
 #define VEM_HAVE_DOUBLE4 1
+
+#include <immintrin.h>  // for the kernels that take Double4 (the permutations of integrate_quads)
 
 // A 256-bit vector passed by value is passed in one way with AVX and in another without, and GCC
 // warns at every such function compiled without it (-Wpsabi, silenced in CMakeLists.txt). Every

@@ -106,33 +106,39 @@ __attribute__((target("avx2"))) void integrate_quads(const Damping& damping, con
                                                      double* __restrict velocity, double* __restrict position,
                                                      std::size_t begin, std::size_t quads, double& speed_squared) {
   using V = Double4::V;
-  using M = Double4::M;
   const Vec3 l = box.edges();
   const Double4 edge[3] = {Double4(l.x, l.y, l.z, l.x), Double4(l.y, l.z, l.x, l.y), Double4(l.z, l.x, l.y, l.z)};
   const Double4 step(dt);
-  V fastest{0.0, 0.0, 0.0, 0.0};
+  __m256d fastest = _mm256_setzero_pd();
   for (std::size_t q = 0; q < quads; ++q) {
     const std::size_t i = begin + 4 * q;
-    const V m = Double4::load(inv_mass + i).v;  // (1/m_i, ..., 1/m_i+3)
-    const Double4 im[3] = {Double4(__builtin_shuffle(m, M{0, 0, 0, 1})), Double4(__builtin_shuffle(m, M{1, 1, 2, 2})),
-                           Double4(__builtin_shuffle(m, M{2, 3, 3, 3}))};
-    V sq[3];
+    const __m256d m = _mm256_loadu_pd(inv_mass + i);  // (1/m_i, ..., 1/m_i+3)
+    const Double4 im[3] = {Double4(V(_mm256_permute4x64_pd(m, _MM_SHUFFLE(1, 0, 0, 0)))),
+                           Double4(V(_mm256_permute4x64_pd(m, _MM_SHUFFLE(2, 2, 1, 1)))),
+                           Double4(V(_mm256_permute4x64_pd(m, _MM_SHUFFLE(3, 3, 3, 2))))};
+    __m256d sq[3];
     for (int k = 0; k < 3; ++k) {
       const std::size_t at = 3 * i + 4 * static_cast<std::size_t>(k);
       const Double4 v = Double4::load(velocity + at);
       const Double4 n = v + step * damping.acceleration(Double4::load(force + at), v, im[k]);
-      sq[k] = (n * n).v;
+      sq[k] = __m256d((n * n).v);
       n.store(velocity + at);
       wrap_lanes(Double4::load(position + at) + n * step, edge[k]).store(position + at);
     }
-    // Lanes by particle: x^2 at 0, 3 | 6 | 9 of the twelve, y^2 at 1 | 4, 7 | 10, z^2 at 2 | 5 | 8, 11.
-    const V x2 = __builtin_shuffle(__builtin_shuffle(sq[0], sq[1], M{0, 3, 6, 6}), sq[2], M{0, 1, 2, 5});
-    const V y2 = __builtin_shuffle(__builtin_shuffle(sq[0], sq[1], M{1, 4, 7, 7}), sq[2], M{0, 1, 2, 6});
-    const V z2 = __builtin_shuffle(__builtin_shuffle(sq[0], sq[1], M{2, 5, 5, 5}), sq[2], M{0, 1, 4, 7});
-    const V s = (x2 + y2) + z2;
-    fastest = s > fastest ? s : fastest;  // keeps the running value where s is NaN, as max does
+    // Lanes by particle: x^2 at 0, 3 | 6 | 9 of the twelve, y^2 at 1 | 4, 7 | 10, z^2 at 2 | 5 | 8, 11;
+    // two blends gather each component's four, and a permutation puts them in particle order.
+    const __m256d x2 = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(sq[0], sq[1], 0b0100), sq[2], 0b0010),
+                                             _MM_SHUFFLE(1, 2, 3, 0));
+    const __m256d y2 = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(sq[0], sq[1], 0b1001), sq[2], 0b0100),
+                                             _MM_SHUFFLE(2, 3, 0, 1));
+    const __m256d z2 = _mm256_permute4x64_pd(_mm256_blend_pd(_mm256_blend_pd(sq[0], sq[1], 0b0010), sq[2], 0b1001),
+                                             _MM_SHUFFLE(3, 0, 1, 2));
+    // (x^2 + y^2) + z^2; max(s, running) keeps the running value where s is NaN, as std::max does.
+    fastest = _mm256_max_pd(_mm256_add_pd(_mm256_add_pd(x2, y2), z2), fastest);
   }
-  for (int k = 0; k < 4; ++k) speed_squared = std::max(speed_squared, fastest[k]);
+  alignas(32) double lanes[4];
+  _mm256_store_pd(lanes, fastest);
+  for (double f : lanes) speed_squared = std::max(speed_squared, f);
 }
 #endif
 
