@@ -45,17 +45,26 @@ double round_to_float(double x) {
   return static_cast<double>(f);
 }
 
-int cell_index_1d(double x, double cell, int n) {
-  int c = static_cast<int>(x / cell);
+}  // namespace
+
+// x / cell truncated, clamped to [0, n): the cell the division gives, found with a product (12
+// divisions a particle a build, in the binning and the rows' home cells). x (1 / cell) and
+// x / cell differ by at most 4e-16 of themselves, so their truncations can differ only where
+// the quotient is that close to an integer: there, and wherever the product is within 1e-6 of
+// one (quotients below 2^31: the int's range), the division decides. Every particle lands in the
+// cell the division puts it in: the same grid, the same list.
+int cell_index_1d(double x, double cell, double inv_cell, int n) {
+  const double q = x * inv_cell;
+  int c = static_cast<int>(q);
+  const double frac = q - static_cast<double>(c);
+  if (!(frac > 1e-6 && frac < 1.0 - 1e-6)) c = static_cast<int>(x / cell);
   return c < 0 ? 0 : (c >= n ? n - 1 : c);
 }
 
-}  // namespace
-
 int NeighborList::Grid::cell_of(const Vec3& p) const {
-  const int cx = cell_index_1d(p.x, cell[0], n[0]);
-  const int cy = cell_index_1d(p.y, cell[1], n[1]);
-  const int cz = cell_index_1d(p.z, cell[2], n[2]);
+  const int cx = cell_index_1d(p.x, cell[0], inv_cell[0], n[0]);
+  const int cy = cell_index_1d(p.y, cell[1], inv_cell[1], n[1]);
+  const int cz = cell_index_1d(p.z, cell[2], inv_cell[2], n[2]);
   return (cz * n[1] + cy) * n[0] + cx;
 }
 
@@ -83,6 +92,7 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
     for (int d = 0; d < 3; ++d) {
       g.n[d] = std::max(1, static_cast<int>(edges[d] / target));
       g.cell[d] = edges[d] / g.n[d];
+      g.inv_cell[d] = 1.0 / g.cell[d];
     }
     g.start.assign(static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2] + 1, 0);
     g.packed.resize(g.count + 3);  // the scan reads four entries at a time
@@ -283,9 +293,9 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
     if (!full && b < a) continue;
     const Stencil& st = stencils_[a * grids_.size() + b];
     start_grid(g, st);
-    const int home[3] = {cell_index_1d(xi.x, g.cell[0], g.n[0]),
-                         cell_index_1d(xi.y, g.cell[1], g.n[1]),
-                         cell_index_1d(xi.z, g.cell[2], g.n[2])};
+    const int home[3] = {cell_index_1d(xi.x, g.cell[0], g.inv_cell[0], g.n[0]),
+                         cell_index_1d(xi.y, g.cell[1], g.inv_cell[1], g.n[1]),
+                         cell_index_1d(xi.z, g.cell[2], g.inv_cell[2], g.n[2])};
     const int* w = st.w;
     const bool wraps = st.wraps[0] || st.wraps[1] || st.wraps[2];
     int lo[3], count[3];

@@ -39,6 +39,10 @@ namespace vem::dem {
 
 enum class ListKind : std::uint8_t { full, half };
 
+// The cell of coordinate x (m) on a grid of n cells of edge `cell` (inv_cell = 1 / cell): x / cell
+// truncated and clamped to [0, n), found with a product (neighbor_list.cpp says why it is the same).
+int cell_index_1d(double x, double cell, double inv_cell, int n);
+
 // How the frictionless force pass (force_kernel.hpp) splits a half list among a team of threads.
 // Rows go in blocks of kForceRows; in every species run each thread takes one contiguous stretch
 // of blocks holding an equal share of the run's cost, a row's entries plus one (force_cost_before,
@@ -130,6 +134,7 @@ class NeighborList {
   struct Grid {
     int n[3] = {1, 1, 1};      // cells per dimension
     double cell[3] = {1, 1, 1};  // cell edge per dimension, m
+    double inv_cell[3] = {1, 1, 1};  // 1 / cell, 1/m
     double r_max = 0.0;          // m, R_b: the largest radius of the species at the build
     std::vector<std::uint32_t> start;  // size cells + 1, into `packed`
     // Members cell by cell, ascending index in a cell: a cell's candidates are read from

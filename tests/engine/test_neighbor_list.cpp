@@ -471,5 +471,36 @@ TEST(NeighborList, HoldsAtMostAnEighthMoreThanItsEntriesAfterTheListGrows) {
 INSTANTIATE_TEST_SUITE_P(FullAndHalf, ListKinds, ::testing::Values(ListKind::full, ListKind::half),
                          [](const auto& info) { return info.param == ListKind::full ? "full" : "half"; });
 
+// The cell a coordinate falls in, found with a product (cell_index_1d), is the one the division
+// gives for coordinates on every cell face and a few ulps either side of it, where a product and
+// a quotient can truncate differently, for grids from 1 to 100,003 cells and edges from 1e-5 m to
+// 1e6 m, and for random coordinates in between: the grid, and so the list's order, is the same.
+TEST(NeighborList, CellOfACoordinateIsTheDivisionsOnEveryFaceAndBesideIt) {
+  std::size_t tested = 0, near_a_face = 0;
+  Random rng(3);
+  for (const double edge : {1e-5, 0.3, 1.0, 37.3, 1e6})
+    for (const int n : {1, 3, 7, 10, 23, 49, 1000, 100003}) {
+      const double cell = edge / n, inv = 1.0 / cell;
+      auto check = [&](double x) {
+        int want = static_cast<int>(x / cell);
+        want = want < 0 ? 0 : (want >= n ? n - 1 : want);
+        ASSERT_EQ(cell_index_1d(x, cell, inv, n), want) << "x " << x << ", edge " << edge << ", " << n << " cells";
+        ++tested;
+      };
+      const int step = n > 1000 ? 97 : 1;
+      for (int k = 0; k <= n; k += step) {
+        double x = k * cell;
+        for (int u = 0; u < 4; ++u) x = std::nextafter(x, -1.0);
+        for (int u = 0; u < 9; ++u, x = std::nextafter(x, 2.0 * edge)) {
+          check(x);
+          const double q = x * inv;
+          if (std::fabs(q - std::round(q)) < 1e-9) ++near_a_face;
+        }
+      }
+      for (int r = 0; r < 2000; ++r) check(edge * rng.uniform());
+    }
+  EXPECT_GT(near_a_face, tested / 3) << "most of the coordinates must sit on a face or within ulps of it";
+}
+
 }  // namespace
 }  // namespace vem::dem
