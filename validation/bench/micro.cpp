@@ -5,7 +5,10 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
+#include "dem/contact_scales.hpp"
 #include "dem/force_kernel.hpp"
 #include "dem/integrator.hpp"
 #include "dem/observables.hpp"
@@ -117,6 +120,33 @@ void BM_CoordinationNumber(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * state.range(0));
 }
 
+// The force pass's divider loop (contact_scales.hpp) over one buffer of 256 contacts at each
+// vector width (range 0: 0 scalar, 1 SSE2, 2 AVX2, 3 AVX-512), in cache: what one contact's
+// square root and division cost at each. A width this CPU does not run is skipped.
+void BM_ContactScales(benchmark::State& state) {
+  const auto width = static_cast<VectorWidth>(state.range(0));
+  if (!runs_here(width)) {
+    state.SkipWithError("this CPU does not run that width");
+    return;
+  }
+  constexpr std::size_t kCount = 256;
+  std::vector<double> r2(kCount), reach(kCount), k_n(kCount), scale(kCount);
+  Random rng(5);
+  for (std::size_t m = 0; m < kCount; ++m) {
+    reach[m] = 1.0 + rng.uniform();
+    const double r = reach[m] * (1.0 - 0.01 * rng.uniform());
+    r2[m] = r * r;
+    k_n[m] = 1e3 * (1.0 + rng.uniform());
+  }
+  for (auto _ : state) {
+    contact_scales(width, r2.data(), reach.data(), k_n.data(), scale.data(), kCount);
+    benchmark::DoNotOptimize(scale.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetLabel(std::string(to_string(width)));
+  state.SetItemsProcessed(state.iterations() * static_cast<long long>(kCount));
+}
+
 }  // namespace
 
 // Arithmetic only, no memory: eight independent square-root chains keep the divider busy, as
@@ -134,6 +164,7 @@ void BM_DividerOnEveryThread(benchmark::State& state) {
 }
 
 BENCHMARK(BM_DividerOnEveryThread)->Threads(1)->Threads(2)->UseRealTime();
+BENCHMARK(BM_ContactScales)->DenseRange(0, 3);
 BENCHMARK(BM_Step)->RangeMultiplier(10)->Range(1000, 1000000)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ForceKernel)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NeighborBuild)->ArgsProduct({{1000, 10000, 100000, 1000000}, {0, 1}})->Unit(benchmark::kMillisecond);
