@@ -197,6 +197,13 @@ inline void half_share(StepContext& ctx, const ForceShares& shares, int t) {
   const auto elsewhere = [](std::uint32_t) { return kElsewhere; };
   const auto mine = [&shares, t](std::uint32_t p) { return shares.mine(p, t) ? p : kElsewhere; };
   const auto& rows = shares.rows[static_cast<std::size_t>(t)];
+  // The other cores' particles this thread reads, asked for all at once: each is a line those
+  // cores wrote in the last update, and fetched together they overlap (ForceShares::remote).
+  // A particle's 24 bytes may span two lines.
+  for (const std::uint32_t p : shares.remote[static_cast<std::size_t>(t)]) {
+    __builtin_prefetch(&a.position[p].x);
+    __builtin_prefetch(&a.position[p].z);
+  }
   for (const ForceShares::Rows& r : rows)
     for (std::uint32_t i = r.begin; i < r.end; ++i) a.force[i] = Vec3{};
   const auto& foreign = shares.foreign[static_cast<std::size_t>(t)];

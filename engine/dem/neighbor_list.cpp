@@ -431,17 +431,31 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
     }
   }
   if (team == 1) {
-    out.foreign[0].clear();
+    out.foreign.assign(1, {});
+    out.remote.assign(1, {});
     return;
   }
   // Each thread gathers its own (its first touch puts them in its memory); a smaller team than
   // asked (inside another parallel region) shares the work out.
   const std::size_t entries = indices.size();
+  out.remote.resize(t_count);
   for_each_member(team, [&](int t) {
     auto& f = out.foreign[static_cast<std::size_t>(t)];
     f.clear();
-    for (std::size_t k = 0; k < entries; ++k)
-      if (out.mine(indices[k], t) && !out.mine(owners[k], t)) f.push_back(static_cast<std::uint32_t>(k));
+    std::vector<bool> read(n, false);  // the other threads' particles t reads
+    for (std::size_t k = 0; k < entries; ++k) {
+      const bool row_mine = out.mine(owners[k], t), partner_mine = out.mine(indices[k], t);
+      if (partner_mine && !row_mine) {
+        f.push_back(static_cast<std::uint32_t>(k));
+        read[owners[k]] = true;
+      } else if (row_mine && !partner_mine) {
+        read[indices[k]] = true;
+      }
+    }
+    auto& r = out.remote[static_cast<std::size_t>(t)];
+    r.clear();
+    for (std::size_t p = 0; p < n; ++p)
+      if (read[p]) r.push_back(static_cast<std::uint32_t>(p));
   });
 }
 
@@ -450,6 +464,8 @@ std::size_t ForceShares::memory_bytes() const {
                   foreign.capacity() * sizeof(foreign[0]);
   for (const auto& r : rows) b += r.capacity() * sizeof(Rows);
   for (const auto& f : foreign) b += f.capacity() * sizeof(std::uint32_t);
+  b += remote.capacity() * sizeof(remote[0]);
+  for (const auto& r : remote) b += r.capacity() * sizeof(std::uint32_t);
   return b;
 }
 

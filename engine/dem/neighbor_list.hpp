@@ -50,7 +50,7 @@ int cell_index_1d(double x, double cell, double inv_cell, int n);
 // adds every force on its own particles: those of the pairs its rows hold, and the reactions of
 // foreign[t], the entries of other threads' rows whose partner is one of its particles. Such an
 // entry is evaluated by both threads from the same operands, so each particle's sum is that of one
-// thread, term for term, in entry order.
+// thread, term for term, in entry order. remote[t] names the other threads' particles it reads.
 inline constexpr std::size_t kForceRows = 64;
 inline constexpr long long kForceMinBlocks = kParallelMin / static_cast<long long>(kForceRows);
 inline auto force_cost_before(const std::vector<std::uint32_t>& first, std::size_t n) {
@@ -68,6 +68,11 @@ struct ForceShares {
   std::vector<std::uint16_t> thread_of_block;          // per block of kForceRows rows
   std::vector<std::vector<Rows>> rows;                 // per thread: its stretches, ascending
   std::vector<std::vector<std::uint32_t>> foreign;     // per thread: entries, ascending
+  // per thread: the other threads' particles whose positions its force pass reads (its rows'
+  // partners, its foreign entries' rows), ascending. The other cores moved them in the last
+  // update, so each is a cache line to fetch from there: the pass asks for them all at its start
+  // (force_kernel.hpp) rather than one at a time as the walk meets them.
+  std::vector<std::vector<std::uint32_t>> remote;
   bool mine(std::size_t particle, int t) const { return thread_of_block[particle / kForceRows] == t; }
   // A team of more than one, the team a parallel region opened now gets, and shares covering all
   // n particles: the force pass splits by these shares (and the unchecked update follows them);

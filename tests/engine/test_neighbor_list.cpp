@@ -41,13 +41,15 @@ bool listed(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
 
 // The force pass's shares: every particle belongs to one thread, whose stretches are ascending,
 // disjoint and cover every particle; foreign[t] is exactly the entries, ascending, whose partner
-// is t's and whose row is not.
+// is t's and whose row is not; remote[t] is exactly the particles, ascending, of other threads that
+// t's force pass reads (the partners of its rows' entries and the rows of its foreign entries).
 void expect_shares_well_formed(const NeighborList& list) {
   const ForceShares& sh = list.force_shares();
   const std::size_t n = list.particle_count();
   ASSERT_GE(sh.team, 1);
   ASSERT_EQ(sh.rows.size(), static_cast<std::size_t>(sh.team));
   ASSERT_EQ(sh.foreign.size(), static_cast<std::size_t>(sh.team));
+  ASSERT_EQ(sh.remote.size(), static_cast<std::size_t>(sh.team));
   ASSERT_EQ(sh.thread_of_block.size(), (n + kForceRows - 1) / kForceRows);
   std::vector<int> covered(n, 0);
   for (int t = 0; t < sh.team; ++t) {
@@ -65,6 +67,18 @@ void expect_shares_well_formed(const NeighborList& list) {
     for (std::size_t k = 0; k < list.entries(); ++k)
       if (sh.mine(list.indices()[k], t) && !sh.mine(list.owners()[k], t)) expected.push_back(static_cast<std::uint32_t>(k));
     EXPECT_EQ(sh.foreign[static_cast<std::size_t>(t)], expected) << "thread " << t;
+    std::vector<std::uint32_t> read;
+    for (std::size_t k = 0; k < list.entries(); ++k) {
+      const std::uint32_t i = list.owners()[k], j = list.indices()[k];
+      if (sh.mine(i, t) && !sh.mine(j, t)) read.push_back(j);
+      if (sh.mine(j, t) && !sh.mine(i, t)) read.push_back(i);
+    }
+    std::sort(read.begin(), read.end());
+    read.erase(std::unique(read.begin(), read.end()), read.end());
+    EXPECT_EQ(sh.remote[static_cast<std::size_t>(t)], read) << "thread " << t;
+    if (sh.team > 1) {
+      EXPECT_FALSE(read.empty()) << "thread " << t << ": two threads' particles must meet somewhere";
+    }
   }
   EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), static_cast<std::ptrdiff_t>(n));
 }
@@ -285,6 +299,23 @@ TEST_P(ListKinds, TwoParticlesHeadOnTripTheRuleJustBeforeTheyTouch) {
     EXPECT_NEAR(d.worst, 0.1, 1e-6);
     EXPECT_NEAR(d.pair, 0.1501, 1e-6);
   }
+}
+
+TEST(NeighborList, ForceSharesOfTwoToFourThreadsNameEachThreadsForeignEntriesAndRemoteParticles) {
+  // The force pass's split for teams of 2 - 4 (expect_shares_well_formed: the stretches, the
+  // foreign entries and the remote particles each thread reads, against their definitions).
+  const PeriodicBox box = PeriodicBox::cube(24.0);
+  Random rng(8);
+  const ParticleState st = test::random_scene(rng, box, {{0, 0.5, 3000}, {1, 0.25, 2000}}, 0.0, 0.0);
+  const int saved_threads = omp_get_max_threads();
+  for (int threads : {2, 3, 4}) {
+    omp_set_num_threads(threads);
+    NeighborList list(0.1, ListKind::half);
+    list.build(st, box);
+    EXPECT_EQ(list.force_shares().team, threads);
+    expect_shares_well_formed(list);
+  }
+  omp_set_num_threads(saved_threads);
 }
 
 TEST_P(ListKinds, BuildInsideAnotherParallelRegionScansEveryRow) {
