@@ -113,15 +113,23 @@ struct PairArrays {
         force(ctx.state.force.data()) {}
 };
 
-// Entries [k_begin, k_end) into the buffer; `row_of(i)` and `partner_of(j)` give the particle
-// whose force takes the term, or kElsewhere. `box` is a copy held by the caller: the buffer's
-// double stores could otherwise alias the box's edges, and the compiler reloaded them per entry.
-template <bool kTeam, bool kReaction, class RowOf, class PartnerOf>
-inline void walk(const PairArrays& a, const PeriodicBox& box, std::uint32_t k_begin, std::uint32_t k_end,
-                 ContactBuffer& buf, RowOf&& row_of, PartnerOf&& partner_of) {
+// What the walk takes of entry m: its two particles (their radii and species), where their
+// positions are read, and the particles whose forces take +d s and -d s (or kElsewhere).
+struct EntryView {
+  std::uint32_t i, j;
+  const double* x_i;
+  const double* x_j;
+  std::uint32_t row, partner;
+};
+
+// Entries [m_begin, m_end) into the buffer, `entry(m)` an EntryView. `box` is a copy held by the
+// caller: the buffer's double stores could otherwise alias the box's edges, and the compiler
+// reloaded them per entry.
+template <bool kTeam, bool kReaction, class Entry>
+inline void walk(const PairArrays& a, const PeriodicBox& box, std::uint32_t m_begin, std::uint32_t m_end,
+                 ContactBuffer& buf, Entry&& entry) {
 #if defined(VEM_HAVE_DOUBLE2)
   // min_image's folds lane by lane ((x, y) in one register, z in another): the same bits.
-  const double* x = reinterpret_cast<const double*>(a.position);
   const __m128d sign = _mm_set1_pd(-0.0);
   const __m128d l_xy = _mm_set_pd(box.edges().y, box.edges().x), h_xy = _mm_set_pd(box.halves().y, box.halves().x);
   const __m128d l_z = _mm_set_sd(box.edges().z), h_z = _mm_set_sd(box.halves().z);
@@ -131,26 +139,27 @@ inline void walk(const PairArrays& a, const PeriodicBox& box, std::uint32_t k_be
   // The count in a register: kept in the buffer, the compiler stored and reloaded it per entry
   // (a store-to-load round trip on the loop's one carried chain).
   std::size_t c = buf.count;
-  for (std::uint32_t k = k_begin; k < k_end; ++k) {
-    const std::uint32_t i = a.owners[k], j = a.indices[k];
+  for (std::uint32_t m = m_begin; m < m_end; ++m) {
+    const EntryView e = entry(m);
+    const std::uint32_t i = e.i, j = e.j;
 #if defined(VEM_HAVE_DOUBLE2)
-    const __m128d d_xy = PeriodicBox::fold_lanes(_mm_sub_pd(_mm_loadu_pd(x + 3 * i), _mm_loadu_pd(x + 3 * j)), l_xy,
-                                                 h_xy, ml_xy, mh_xy);
-    const __m128d d_z = PeriodicBox::fold_lanes(_mm_sub_sd(_mm_load_sd(x + 3 * i + 2), _mm_load_sd(x + 3 * j + 2)),
-                                                l_z, h_z, ml_z, mh_z);
+    const __m128d d_xy =
+        PeriodicBox::fold_lanes(_mm_sub_pd(_mm_loadu_pd(e.x_i), _mm_loadu_pd(e.x_j)), l_xy, h_xy, ml_xy, mh_xy);
+    const __m128d d_z =
+        PeriodicBox::fold_lanes(_mm_sub_sd(_mm_load_sd(e.x_i + 2), _mm_load_sd(e.x_j + 2)), l_z, h_z, ml_z, mh_z);
     const __m128d sq = _mm_mul_pd(d_xy, d_xy);
     const double r2 = (_mm_cvtsd_f64(sq) + _mm_cvtsd_f64(_mm_unpackhi_pd(sq, sq))) + _mm_cvtsd_f64(_mm_mul_sd(d_z, d_z));
     _mm_storeu_pd(buf.dxy + 2 * c, d_xy);
     _mm_store_sd(buf.dz + c, d_z);
 #else
-    const Vec3 d = box.min_image(a.position[i] - a.position[j]);
+    const Vec3 d = box.min_image(Vec3{e.x_i[0], e.x_i[1], e.x_i[2]} - Vec3{e.x_j[0], e.x_j[1], e.x_j[2]});
     const double r2 = dot(d, d);
     buf.dxy[2 * c] = d.x, buf.dxy[2 * c + 1] = d.y, buf.dz[c] = d.z;
 #endif
     const double reach = a.radius[i] + a.radius[j];
     buf.r2[c] = r2, buf.reach[c] = reach, buf.k_n[c] = a.k_table[a.species[i] * a.species_count + a.species[j]];
-    buf.row[c] = row_of(i);
-    buf.partner[c] = partner_of(j);
+    buf.row[c] = e.row;
+    buf.partner[c] = e.partner;
     c += static_cast<std::size_t>((r2 < reach * reach) & (r2 > 0.0));
     if (c == ContactBuffer::kCapacity) {
       buf.count = c;
@@ -161,6 +170,10 @@ inline void walk(const PairArrays& a, const PeriodicBox& box, std::uint32_t k_be
   buf.count = c;
 }
 
+inline const double* flat(const Vec3* x, std::uint32_t p) {
+  return reinterpret_cast<const double*>(x) + 3 * static_cast<std::size_t>(p);
+}
+
 // Full list, one block of rows: each row sums its own entries.
 inline void full_rows(StepContext& ctx, std::size_t block) {
   const PairArrays a(ctx);
@@ -169,8 +182,10 @@ inline void full_rows(StepContext& ctx, std::size_t block) {
   const std::size_t n = ctx.state.size();
   const std::size_t i_begin = block * kForceRows, i_end = std::min(n, (block + 1) * kForceRows);
   for (std::size_t i = i_begin; i < i_end; ++i) a.force[i] = Vec3{};
-  walk<false, false>(a, box, a.offsets[i_begin], a.offsets[i_end], buf, [](std::uint32_t i) { return i; },
-                     [](std::uint32_t) { return kElsewhere; });
+  walk<false, false>(a, box, a.offsets[i_begin], a.offsets[i_end], buf, [&a](std::uint32_t k) {
+    const std::uint32_t i = a.owners[k], j = a.indices[k];
+    return EntryView{i, j, flat(a.position, i), flat(a.position, j), i, kElsewhere};
+  });
   buf.flush<false, false>(a.force);
 }
 
@@ -181,39 +196,65 @@ inline void half_all(StepContext& ctx) {
   ContactBuffer buf;
   const std::size_t n = ctx.state.size();
   for (std::size_t i = 0; i < n; ++i) a.force[i] = Vec3{};
-  const auto self = [](std::uint32_t p) { return p; };
-  walk<false, true>(a, box, a.offsets[0], a.offsets[n], buf, self, self);
+  walk<false, true>(a, box, a.offsets[0], a.offsets[n], buf, [&a](std::uint32_t k) {
+    const std::uint32_t i = a.owners[k], j = a.indices[k];
+    return EntryView{i, j, flat(a.position, i), flat(a.position, j), i, j};
+  });
   buf.flush<false, true>(a.force);
 }
 
+// Thread t of the shares' team copies its particles that other threads read into their halos
+// (ForceShares::exports); they read them after a barrier.
+inline void export_halo(const ParticleState& state, ForceShares& shares, int t) {
+  const Vec3* x = state.position.data();
+  for (const ForceShares::Export& e : shares.exports[static_cast<std::size_t>(t)])
+    shares.halo[e.reader][e.slot] = x[e.particle];
+}
+
 // Half list, thread t of the shares' team: its rows' entries, with the foreign entries merged in
-// at their places in entry order.
+// at their places in entry order; the other threads' particles read from its halo.
 inline void half_share(StepContext& ctx, const ForceShares& shares, int t) {
   const PairArrays a(ctx);
   const PeriodicBox box = ctx.box;
   ContactBuffer buf;
-  // A row of its stretches is its own; the row of a foreign entry never is, its partner always.
-  const auto self = [](std::uint32_t p) { return p; };
-  const auto elsewhere = [](std::uint32_t) { return kElsewhere; };
-  const auto mine = [&shares, t](std::uint32_t p) { return shares.mine(p, t) ? p : kElsewhere; };
-  const auto& rows = shares.rows[static_cast<std::size_t>(t)];
-  // The other cores' particles this thread reads, asked for all at once: each is a line those
-  // cores wrote in the last update, and fetched together they overlap (ForceShares::remote).
-  // A particle's 24 bytes may span two lines.
-  for (const std::uint32_t p : shares.remote[static_cast<std::size_t>(t)]) {
-    __builtin_prefetch(&a.position[p].x);
-    __builtin_prefetch(&a.position[p].z);
+  const auto tu = static_cast<std::size_t>(t);
+  const auto n = static_cast<std::uint32_t>(ctx.state.size());
+  const Vec3* halo = shares.halo[tu].data();
+  // The halo is lines the other cores have just written: asked for all at once, they overlap.
+  {
+    const char* h = reinterpret_cast<const char*>(halo);
+    const std::size_t bytes = shares.halo[tu].size() * sizeof(Vec3);
+    for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(h + b);
   }
+  const auto& rows = shares.rows[tu];
   for (const ForceShares::Rows& r : rows)
     for (std::uint32_t i = r.begin; i < r.end; ++i) a.force[i] = Vec3{};
-  const auto& foreign = shares.foreign[static_cast<std::size_t>(t)];
-  std::size_t f = 0;
-  auto foreign_before = [&](std::uint32_t k_end) {
-    for (; f < foreign.size() && foreign[f] < k_end; ++f) walk<true, true>(a, box, foreign[f], foreign[f] + 1, buf, elsewhere, self);
+  const auto& foreign = shares.foreign[tu];
+  const std::uint32_t* foreign_slot = shares.foreign_slot[tu].data();
+  // A foreign entry's row is another thread's (read from the halo), its partner always t's.
+  const auto foreign_entry = [&](std::uint32_t f) {
+    const std::uint32_t k = foreign[f], i = a.owners[k], j = a.indices[k];
+    return EntryView{i, j, flat(halo, foreign_slot[f]), flat(a.position, j), kElsewhere, j};
   };
+  std::uint32_t f = 0;
+  const auto foreign_count = static_cast<std::uint32_t>(foreign.size());
+  auto foreign_before = [&](std::uint32_t k_end) {
+    std::uint32_t f_end = f;
+    while (f_end < foreign_count && foreign[f_end] < k_end) ++f_end;
+    walk<true, true>(a, box, f, f_end, buf, foreign_entry);
+    f = f_end;
+  };
+  // A row of its stretches is its own; its partner t's (place < n) or read from the halo.
+  const std::uint32_t* place = shares.partner_place[tu].data();
   for (const ForceShares::Rows& r : rows) {
     foreign_before(a.offsets[r.begin]);
-    walk<true, true>(a, box, a.offsets[r.begin], a.offsets[r.end], buf, self, mine);
+    const std::uint32_t k0 = a.offsets[r.begin];
+    walk<true, true>(a, box, k0, a.offsets[r.end], buf, [&a, place, halo, n, k0](std::uint32_t k) {
+      const std::uint32_t i = a.owners[k], j = a.indices[k], p = place[k - k0];
+      const bool own = p < n;
+      return EntryView{i, j, flat(a.position, i), own ? flat(a.position, p) : flat(halo, p - n), i, own ? p : kElsewhere};
+    });
+    place += a.offsets[r.end] - k0;
   }
   foreign_before(kElsewhere);
   buf.flush<true, true>(a.force);
@@ -234,7 +275,7 @@ inline void compute_forces(StepContext& ctx, NoShear) {
                         ctx.neighbors.runs().in_blocks(kForceRows));
     return;
   }
-  const ForceShares& shares = ctx.neighbors.force_shares();
+  ForceShares& shares = ctx.neighbors.force_shares();
   if (!shares.split_now(n)) {
     detail::half_all(ctx);
     return;
@@ -242,8 +283,14 @@ inline void compute_forces(StepContext& ctx, NoShear) {
 #pragma omp parallel num_threads(shares.team)
   {
 #ifdef _OPENMP
-    if (omp_get_num_threads() == shares.team) detail::half_share(ctx, shares, omp_get_thread_num());
-    else if (omp_get_thread_num() == 0) detail::half_all(ctx);
+    if (omp_get_num_threads() == shares.team) {
+      const int t = omp_get_thread_num();
+      detail::export_halo(ctx.state, shares, t);
+#pragma omp barrier
+      detail::half_share(ctx, shares, t);
+    } else if (omp_get_thread_num() == 0) {
+      detail::half_all(ctx);
+    }
 #else
     detail::half_all(ctx);
 #endif

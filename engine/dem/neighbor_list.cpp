@@ -431,31 +431,61 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
     }
   }
   if (team == 1) {
-    out.foreign.assign(1, {});
-    out.remote.assign(1, {});
+    for (auto* v : {&out.foreign, &out.remote, &out.partner_place, &out.foreign_slot}) v->assign(1, {});
+    out.exports.assign(1, {});
+    out.halo.assign(1, {});
     return;
   }
   // Each thread gathers its own (its first touch puts them in its memory); a smaller team than
   // asked (inside another parallel region) shares the work out.
   const std::size_t entries = indices.size();
-  out.remote.resize(t_count);
+  for (auto* v : {&out.remote, &out.partner_place, &out.foreign_slot}) v->resize(t_count);
+  out.exports.resize(t_count);
+  out.halo.resize(t_count);
   for_each_member(team, [&](int t) {
-    auto& f = out.foreign[static_cast<std::size_t>(t)];
+    const auto tu = static_cast<std::size_t>(t);
+    auto& f = out.foreign[tu];
     f.clear();
-    std::vector<bool> read(n, false);  // the other threads' particles t reads
+    // The other threads' particles t reads: marked, then numbered in ascending order (slot + 1).
+    std::vector<std::uint32_t> slot(n, 0);
     for (std::size_t k = 0; k < entries; ++k) {
       const bool row_mine = out.mine(owners[k], t), partner_mine = out.mine(indices[k], t);
       if (partner_mine && !row_mine) {
         f.push_back(static_cast<std::uint32_t>(k));
-        read[owners[k]] = true;
+        slot[owners[k]] = 1;
       } else if (row_mine && !partner_mine) {
-        read[indices[k]] = true;
+        slot[indices[k]] = 1;
       }
     }
-    auto& r = out.remote[static_cast<std::size_t>(t)];
+    auto& r = out.remote[tu];
     r.clear();
     for (std::size_t p = 0; p < n; ++p)
-      if (read[p]) r.push_back(static_cast<std::uint32_t>(p));
+      if (slot[p] != 0) {
+        r.push_back(static_cast<std::uint32_t>(p));
+        slot[p] = static_cast<std::uint32_t>(r.size());
+      }
+    auto& place = out.partner_place[tu];
+    place.clear();
+    for (const ForceShares::Rows& rows : out.rows[tu])
+      for (std::uint32_t k = offsets[rows.begin]; k < offsets[rows.end]; ++k) {
+        const std::uint32_t j = indices[k];
+        place.push_back(out.mine(j, t) ? j : static_cast<std::uint32_t>(n) + slot[j] - 1);
+      }
+    auto& fs = out.foreign_slot[tu];
+    fs.resize(f.size());
+    for (std::size_t m = 0; m < f.size(); ++m) fs[m] = slot[owners[f[m]]] - 1;
+    out.halo[tu].assign(r.size(), Vec3{});
+  });
+  // Each exporter lists the copies it makes, reader by reader in slot order.
+  for_each_member(team, [&](int u) {
+    auto& e = out.exports[static_cast<std::size_t>(u)];
+    e.clear();
+    for (int t = 0; t < team; ++t) {
+      const auto& r = out.remote[static_cast<std::size_t>(t)];
+      for (std::size_t s = 0; s < r.size(); ++s)
+        if (out.mine(r[s], u))
+          e.push_back({r[s], static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(t)});
+    }
   });
 }
 
@@ -464,8 +494,13 @@ std::size_t ForceShares::memory_bytes() const {
                   foreign.capacity() * sizeof(foreign[0]);
   for (const auto& r : rows) b += r.capacity() * sizeof(Rows);
   for (const auto& f : foreign) b += f.capacity() * sizeof(std::uint32_t);
-  b += remote.capacity() * sizeof(remote[0]);
-  for (const auto& r : remote) b += r.capacity() * sizeof(std::uint32_t);
+  for (const auto* lists : {&remote, &partner_place, &foreign_slot}) {
+    b += lists->capacity() * sizeof((*lists)[0]);
+    for (const auto& l : *lists) b += l.capacity() * sizeof(std::uint32_t);
+  }
+  b += exports.capacity() * sizeof(exports[0]) + halo.capacity() * sizeof(halo[0]);
+  for (const auto& e : exports) b += e.capacity() * sizeof(Export);
+  for (const auto& h : halo) b += h.capacity() * sizeof(Vec3);
   return b;
 }
 

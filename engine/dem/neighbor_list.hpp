@@ -50,7 +50,9 @@ int cell_index_1d(double x, double cell, double inv_cell, int n);
 // adds every force on its own particles: those of the pairs its rows hold, and the reactions of
 // foreign[t], the entries of other threads' rows whose partner is one of its particles. Such an
 // entry is evaluated by both threads from the same operands, so each particle's sum is that of one
-// thread, term for term, in entry order. remote[t] names the other threads' particles it reads.
+// thread, term for term, in entry order. remote[t] names the other threads' particles it reads;
+// their owners copy those positions into t's halo, contiguous, at the start of each force pass,
+// and t reads them there (the halo holds the very values: the same operands, the same bits).
 inline constexpr std::size_t kForceRows = 64;
 inline constexpr long long kForceMinBlocks = kParallelMin / static_cast<long long>(kForceRows);
 inline auto force_cost_before(const std::vector<std::uint32_t>& first, std::size_t n) {
@@ -73,6 +75,21 @@ struct ForceShares {
   // update, so each is a cache line to fetch from there: the pass asks for them all at its start
   // (force_kernel.hpp) rather than one at a time as the walk meets them.
   std::vector<std::vector<std::uint32_t>> remote;
+  // The halo: thread t reads remote[t][s]'s position at halo[t][s]. Scattered through their
+  // owners' arrays, those positions were lines the other core had just written, met one by one;
+  // copied by their owners into one contiguous array (`exports`), they arrive as a stream.
+  // partner_place[t]: for each entry of t's rows (its stretches in order, entry by entry), where
+  // the partner's position is read: j itself when it is t's, n + s when it is remote[t][s].
+  // foreign_slot[t][f]: the halo slot of foreign entry f's row.
+  struct Export {
+    std::uint32_t particle;  // the exporting thread's particle
+    std::uint32_t slot;      // its place in the reader's halo
+    std::uint32_t reader;    // the thread whose halo it is
+  };
+  std::vector<std::vector<std::uint32_t>> partner_place;
+  std::vector<std::vector<std::uint32_t>> foreign_slot;
+  std::vector<std::vector<Export>> exports;  // per exporting thread, by reader then slot
+  std::vector<std::vector<Vec3>> halo;       // per reader; written each force pass
   bool mine(std::size_t particle, int t) const { return thread_of_block[particle / kForceRows] == t; }
   // A team of more than one, the team a parallel region opened now gets, and shares covering all
   // n particles: the force pass splits by these shares (and the unchecked update follows them);
@@ -128,6 +145,7 @@ class NeighborList {
   // Half lists: the force pass's split for the team the last build saw (omp_get_max_threads(); a
   // team of one for full lists).
   const ForceShares& force_shares() const { return shares_; }
+  ForceShares& force_shares() { return shares_; }  // the force pass writes the halos
   std::size_t entries() const { return indices_.size(); }
   // The runs of one species in particle order at the last build: every threaded loop over
   // particles splits them alike (parallel.hpp).

@@ -42,7 +42,8 @@ bool listed(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
 // The force pass's shares: every particle belongs to one thread, whose stretches are ascending,
 // disjoint and cover every particle; foreign[t] is exactly the entries, ascending, whose partner
 // is t's and whose row is not; remote[t] is exactly the particles, ascending, of other threads that
-// t's force pass reads (the partners of its rows' entries and the rows of its foreign entries).
+// t's force pass reads (the partners of its rows' entries and the rows of its foreign entries),
+// and the halo's plan reads and fills them (below).
 void expect_shares_well_formed(const NeighborList& list) {
   const ForceShares& sh = list.force_shares();
   const std::size_t n = list.particle_count();
@@ -81,6 +82,49 @@ void expect_shares_well_formed(const NeighborList& list) {
     }
   }
   EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), static_cast<std::ptrdiff_t>(n));
+  if (sh.team == 1) return;
+  // The halo: each of t's entries reads its partner where partner_place says (itself when t's,
+  // else n + its slot in remote[t]), each foreign entry its row at its slot, and the exporters
+  // fill every slot of every halo exactly once, each with one of its own particles.
+  ASSERT_EQ(sh.partner_place.size(), static_cast<std::size_t>(sh.team));
+  ASSERT_EQ(sh.foreign_slot.size(), static_cast<std::size_t>(sh.team));
+  ASSERT_EQ(sh.exports.size(), static_cast<std::size_t>(sh.team));
+  ASSERT_EQ(sh.halo.size(), static_cast<std::size_t>(sh.team));
+  std::vector<std::vector<int>> filled(static_cast<std::size_t>(sh.team));
+  for (int t = 0; t < sh.team; ++t) {
+    const auto tu = static_cast<std::size_t>(t);
+    const auto& remote = sh.remote[tu];
+    EXPECT_EQ(sh.halo[tu].size(), remote.size());
+    filled[tu].assign(remote.size(), 0);
+    std::size_t m = 0, wrong = 0;
+    for (const ForceShares::Rows& r : sh.rows[tu])
+      for (std::uint32_t k = list.offsets()[r.begin]; k < list.offsets()[r.end]; ++k, ++m) {
+        ASSERT_LT(m, sh.partner_place[tu].size());
+        const std::uint32_t j = list.indices()[k], place = sh.partner_place[tu][m];
+        const bool right = sh.mine(j, t) ? place == j : place >= n && place - n < remote.size() && remote[place - n] == j;
+        wrong += !right;
+      }
+    EXPECT_EQ(m, sh.partner_place[tu].size()) << "thread " << t;
+    EXPECT_EQ(wrong, 0u) << "thread " << t << ": partners read from the wrong place";
+    ASSERT_EQ(sh.foreign_slot[tu].size(), sh.foreign[tu].size());
+    for (std::size_t f = 0; f < sh.foreign[tu].size(); ++f) {
+      const std::uint32_t slot = sh.foreign_slot[tu][f];
+      ASSERT_LT(slot, remote.size());
+      EXPECT_EQ(remote[slot], list.owners()[sh.foreign[tu][f]]) << "thread " << t << ", foreign entry " << f;
+    }
+  }
+  for (int u = 0; u < sh.team; ++u)
+    for (const ForceShares::Export& e : sh.exports[static_cast<std::size_t>(u)]) {
+      ASSERT_LT(e.reader, filled.size());
+      ASSERT_LT(e.slot, filled[e.reader].size());
+      EXPECT_TRUE(sh.mine(e.particle, u)) << "thread " << u << " exports particle " << e.particle;
+      EXPECT_EQ(sh.remote[e.reader][e.slot], e.particle);
+      ++filled[e.reader][e.slot];
+    }
+  for (int t = 0; t < sh.team; ++t) {
+    const auto& f = filled[static_cast<std::size_t>(t)];
+    EXPECT_EQ(std::count(f.begin(), f.end(), 1), static_cast<std::ptrdiff_t>(f.size())) << "halo of thread " << t;
+  }
 }
 
 // The list has no self entries or duplicates; a full list is symmetric; a half list holds each
@@ -301,7 +345,7 @@ TEST_P(ListKinds, TwoParticlesHeadOnTripTheRuleJustBeforeTheyTouch) {
   }
 }
 
-TEST(NeighborList, ForceSharesOfTwoToFourThreadsNameEachThreadsForeignEntriesAndRemoteParticles) {
+TEST(NeighborList, ForceSharesOfTwoToFourThreadsNameEachThreadsForeignEntriesRemoteParticlesAndHalo) {
   // The force pass's split for teams of 2 - 4 (expect_shares_well_formed: the stretches, the
   // foreign entries and the remote particles each thread reads, against their definitions).
   const PeriodicBox box = PeriodicBox::cube(24.0);
