@@ -48,10 +48,14 @@ TEST(ThreadTraffic, TwoThreadsTradeTheBoundaryPlanes) {
   // Both passes split at the same particle (2048 x 24 bytes: a line boundary), and each thread
   // writes and reads the forces of its own particles only.
   EXPECT_EQ(two.force_lines, 0u);
-  // A boundary plane's positions are 256 x 24 bytes = 96 lines, and each of the four boundary
-  // planes moves twice a step: the other thread reads it (as a row's partner, or as the row of a
-  // foreign entry), then its own thread writes it again (the update), which takes it back.
-  EXPECT_EQ(two.position_lines, 2u * 4u * 96u);
+  // Each thread reads only its own positions: the other's come through its halo. A thread's halo
+  // is the other's two boundary planes, 512 x 24 bytes = 192 lines, and moves twice a step: its
+  // owner's copies write it (the reader held it), then the reader reads it. So as many lines as
+  // the planes themselves, read where they lie, would move (2 x 4 x 96): these planes are
+  // contiguous already; the halo makes scattered boundary particles so.
+  EXPECT_EQ(two.position_lines, 0u);
+  EXPECT_EQ(two.halo_lines, 2u * 2u * 192u);
+  EXPECT_EQ(two.lines(), 2u * 4u * 96u);
   // The pairs across are evaluated by both threads: one as its row's entry, one as a foreign
   // entry of its partner's.
   EXPECT_EQ(two.entries_twice, 2u * 256u);

@@ -82,13 +82,19 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   auto each_line = [&](std::size_t i, auto&& f) {
     for (std::size_t l = i * vec3 / kLine; l <= (i * vec3 + vec3 - 1) / kLine; ++l) f(l);
   };
+  // Each reader's halo (ForceShares::halo), an array of its own.
+  std::vector<Lines> halo;
+  for (const auto& r : shares.remote) halo.emplace_back((r.size() * vec3 + kLine - 1) / kLine);
+  auto each_halo_line = [&](std::size_t slot, auto&& f) { each_line(slot, f); };
   const auto& offsets = list.offsets();
   const auto& indices = list.indices();
   const auto& owners = list.owners();
+  const auto n32 = static_cast<std::uint32_t>(n);
   for (int step = 0; step < 2; ++step) {
     if (step == 1) {
       position.reset_count();
       force.reset_count();
+      for (Lines& h : halo) h.reset_count();
     }
     for (int t = 0; t < threads; ++t)  // update
       for (std::size_t i = 0; i < n; ++i)
@@ -97,19 +103,34 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
           each_line(i, [&](std::size_t l) { position.write(l, t); });
         }
     const int team = shares.team;
-    for (int t = 0; t < team; ++t) {  // forces
-      auto entry = [&](std::uint32_t k) {
-        const std::uint32_t i = owners[k], j = indices[k];
-        each_line(i, [&](std::size_t l) { position.read(l, t); });
-        each_line(j, [&](std::size_t l) { position.read(l, t); });
-        if (fp(j) == t) each_line(j, [&](std::size_t l) { force.read(l, t); force.write(l, t); });
+    for (int u = 0; u < team && team > 1; ++u)  // the force pass's start: the owners fill the halos
+      for (const auto& e : shares.exports[static_cast<std::size_t>(u)]) {
+        each_line(e.particle, [&](std::size_t l) { position.read(l, u); });
+        each_halo_line(e.slot, [&](std::size_t l) { halo[e.reader].write(l, u); });
+      }
+    for (int t = 0; t < team; ++t) {  // forces: the other threads' positions from t's halo
+      const auto tu = static_cast<std::size_t>(t);
+      auto read_at = [&](std::uint32_t place) {
+        if (place < n32) each_line(place, [&](std::size_t l) { position.read(l, t); });
+        else each_halo_line(place - n32, [&](std::size_t l) { halo[tu].read(l, t); });
       };
-      for (const auto& r : shares.rows[static_cast<std::size_t>(t)])
+      auto add_to = [&](std::uint32_t j) { each_line(j, [&](std::size_t l) { force.read(l, t); force.write(l, t); }); };
+      std::size_t m = 0;  // t's entries, in order: partner_place's index
+      for (const auto& r : shares.rows[tu])
         for (std::size_t i = r.begin; i < r.end; ++i) {
           each_line(i, [&](std::size_t l) { force.write(l, t); });
-          for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) entry(k);
+          for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k, ++m) {
+            read_at(static_cast<std::uint32_t>(i));
+            const std::uint32_t place = team > 1 ? shares.partner_place[tu][m] : indices[k];
+            read_at(place);
+            if (place < n32) add_to(place);
+          }
         }
-      for (std::uint32_t k : shares.foreign[static_cast<std::size_t>(t)]) entry(k);
+      for (std::size_t f = 0; f < shares.foreign[tu].size(); ++f) {
+        read_at(n32 + shares.foreign_slot[tu][f]);
+        read_at(indices[shares.foreign[tu][f]]);
+        add_to(indices[shares.foreign[tu][f]]);
+      }
     }
   }
   ThreadTraffic out;
@@ -120,6 +141,7 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   for (const auto& f : shares.foreign) out.entries_twice += f.size();
   out.position_lines = position.moves();
   out.force_lines = force.moves();
+  for (const Lines& h : halo) out.halo_lines += h.moves();
   return out;
 }
 

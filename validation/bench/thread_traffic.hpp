@@ -6,9 +6,12 @@
 // sums no kinetic energy; parallel_for_blocks for the update of the others):
 //   update (as the force shares on the steps without the kinetic energy, 63 in 64; blocks of
 //   1024 on the others): reads F_i; writes x_i, v_i;
-//   forces (rows, blocks of 64):   reads x_i and x_j of each entry of its rows and of each foreign
-//                                  entry (another thread's row, its partner); writes F of its own
-//                                  particles only.
+//   forces (rows, blocks of 64):   first each thread copies its particles that others read into
+//                                  their halos (ForceShares::exports: reads its x, writes the
+//                                  reader's halo); then reads x_i and x_j of each entry of its rows
+//                                  and of each foreign entry (another thread's row, its partner),
+//                                  its own particles' from the positions and the others' from its
+//                                  halo; writes F of its own particles only.
 // A line moves between cores when a thread reads a line another thread wrote since this
 // thread last held it, or writes a line another thread holds. The model replays the passes in
 // this order (thread by thread within a pass) over two steps and counts the second step's moves;
@@ -30,8 +33,8 @@ struct ThreadTraffic {
   // Entries that two threads evaluate (ForceShares' foreign entries).
   std::size_t entries_twice = 0;
   // Lines moved in one step, by array.
-  std::size_t position_lines = 0, force_lines = 0;
-  std::size_t lines() const { return position_lines + force_lines; }
+  std::size_t position_lines = 0, force_lines = 0, halo_lines = 0;
+  std::size_t lines() const { return position_lines + force_lines + halo_lines; }
 };
 
 // The model above for the system's current list and particle order, on `threads` threads

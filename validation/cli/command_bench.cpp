@@ -357,8 +357,9 @@ int run(const BenchArgs& a, const std::string& command_line) {
       sys.advance(1);
       if (sys.neighbors().kind() != vem::dem::ListKind::half) continue;  // the model is the half list's
       const vem::bench::ThreadTraffic t = vem::bench::thread_traffic(sys, threads);
-      std::snprintf(line, sizeof line, "| %s | %d | %zu | %zu | %zu | %zu | %zu | %zu | %zu |\n", name.c_str(), threads,
-                    t.particles, t.entries, t.entries_across, t.entries_twice, t.position_lines, t.force_lines, t.lines());
+      std::snprintf(line, sizeof line, "| %s | %d | %zu | %zu | %zu | %zu | %zu | %zu | %zu | %zu |\n", name.c_str(),
+                    threads, t.particles, t.entries, t.entries_across, t.entries_twice, t.position_lines, t.force_lines,
+                    t.halo_lines, t.lines());
       traffic << line;
     }
   }
@@ -367,7 +368,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
           "(each pass's split of the particles replayed; a line moves when a thread reads a line the other wrote, "
           "or writes one the other holds):\n\n"
        << "| state | threads | particles | list entries | entries across the threads | entries evaluated twice | "
-          "position lines | force lines | lines per step |\n|---|---|---|---|---|---|---|---|---|\n"
+          "position lines | force lines | halo lines | lines per step |\n|---|---|---|---|---|---|---|---|---|---|\n"
        << traffic.str();
   std::cout << md.str();
   std::filesystem::create_directories(a.out);
