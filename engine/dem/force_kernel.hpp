@@ -230,11 +230,11 @@ inline void half_share(StepContext& ctx, const ForceShares& shares, int t) {
   for (const ForceShares::Rows& r : rows)
     for (std::uint32_t i = r.begin; i < r.end; ++i) a.force[i] = Vec3{};
   const auto& foreign = shares.foreign[tu];
-  const std::uint32_t* foreign_slot = shares.foreign_slot[tu].data();
+  const ForceShares::ForeignPair* foreign_pairs = shares.foreign_pairs[tu].data();
   // A foreign entry's row is another thread's (read from the halo), its partner always t's.
   const auto foreign_entry = [&](std::uint32_t f) {
-    const std::uint32_t k = foreign[f], i = a.owners[k], j = a.indices[k];
-    return EntryView{i, j, flat(halo, foreign_slot[f]), flat(a.position, j), kElsewhere, j};
+    const ForceShares::ForeignPair e = foreign_pairs[f];
+    return EntryView{e.row, e.partner, flat(halo, e.slot), flat(a.position, e.partner), kElsewhere, e.partner};
   };
   std::uint32_t f = 0;
   const auto foreign_count = static_cast<std::uint32_t>(foreign.size());

@@ -431,7 +431,8 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
     }
   }
   if (team == 1) {
-    for (auto* v : {&out.foreign, &out.remote, &out.partner_place, &out.foreign_slot}) v->assign(1, {});
+    for (auto* v : {&out.foreign, &out.remote, &out.partner_place}) v->assign(1, {});
+    out.foreign_pairs.assign(1, {});
     out.exports.assign(1, {});
     out.halo.assign(1, {});
     return;
@@ -439,7 +440,8 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
   // Each thread gathers its own (its first touch puts them in its memory); a smaller team than
   // asked (inside another parallel region) shares the work out.
   const std::size_t entries = indices.size();
-  for (auto* v : {&out.remote, &out.partner_place, &out.foreign_slot}) v->resize(t_count);
+  for (auto* v : {&out.remote, &out.partner_place}) v->resize(t_count);
+  out.foreign_pairs.resize(t_count);
   out.exports.resize(t_count);
   out.halo.resize(t_count);
   for_each_member(team, [&](int t) {
@@ -471,9 +473,9 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
         const std::uint32_t j = indices[k];
         place.push_back(out.mine(j, t) ? j : static_cast<std::uint32_t>(n) + slot[j] - 1);
       }
-    auto& fs = out.foreign_slot[tu];
-    fs.resize(f.size());
-    for (std::size_t m = 0; m < f.size(); ++m) fs[m] = slot[owners[f[m]]] - 1;
+    auto& fp = out.foreign_pairs[tu];
+    fp.resize(f.size());
+    for (std::size_t m = 0; m < f.size(); ++m) fp[m] = {owners[f[m]], indices[f[m]], slot[owners[f[m]]] - 1};
     out.halo[tu].assign(r.size(), Vec3{});
   });
   // Each exporter lists the copies it makes, reader by reader in slot order.
@@ -494,7 +496,9 @@ std::size_t ForceShares::memory_bytes() const {
                   foreign.capacity() * sizeof(foreign[0]);
   for (const auto& r : rows) b += r.capacity() * sizeof(Rows);
   for (const auto& f : foreign) b += f.capacity() * sizeof(std::uint32_t);
-  for (const auto* lists : {&remote, &partner_place, &foreign_slot}) {
+  b += foreign_pairs.capacity() * sizeof(foreign_pairs[0]);
+  for (const auto& f : foreign_pairs) b += f.capacity() * sizeof(ForeignPair);
+  for (const auto* lists : {&remote, &partner_place}) {
     b += lists->capacity() * sizeof((*lists)[0]);
     for (const auto& l : *lists) b += l.capacity() * sizeof(std::uint32_t);
   }

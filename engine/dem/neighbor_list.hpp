@@ -80,14 +80,18 @@ struct ForceShares {
   // copied by their owners into one contiguous array (`exports`), they arrive as a stream.
   // partner_place[t]: for each entry of t's rows (its stretches in order, entry by entry), where
   // the partner's position is read: j itself when it is t's, n + s when it is remote[t][s].
-  // foreign_slot[t][f]: the halo slot of foreign entry f's row.
+  // foreign_pairs[t][f]: foreign entry f's row and partner (owners[k], indices[k], k = foreign[t][f])
+  // and the row's halo slot, side by side: the walk reads them in order, not at k.
   struct Export {
     std::uint32_t particle;  // the exporting thread's particle
     std::uint32_t slot;      // its place in the reader's halo
     std::uint32_t reader;    // the thread whose halo it is
   };
   std::vector<std::vector<std::uint32_t>> partner_place;
-  std::vector<std::vector<std::uint32_t>> foreign_slot;
+  struct ForeignPair {
+    std::uint32_t row, partner, slot;
+  };
+  std::vector<std::vector<ForeignPair>> foreign_pairs;
   std::vector<std::vector<Export>> exports;  // per exporting thread, by reader then slot
   std::vector<std::vector<Vec3>> halo;       // per reader; written each force pass
   bool mine(std::size_t particle, int t) const { return thread_of_block[particle / kForceRows] == t; }

@@ -84,10 +84,10 @@ void expect_shares_well_formed(const NeighborList& list) {
   EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), static_cast<std::ptrdiff_t>(n));
   if (sh.team == 1) return;
   // The halo: each of t's entries reads its partner where partner_place says (itself when t's,
-  // else n + its slot in remote[t]), each foreign entry its row at its slot, and the exporters
+  // else n + its slot in remote[t]), each foreign entry its row at its slot (its row and partner copied beside it), and the exporters
   // fill every slot of every halo exactly once, each with one of its own particles.
   ASSERT_EQ(sh.partner_place.size(), static_cast<std::size_t>(sh.team));
-  ASSERT_EQ(sh.foreign_slot.size(), static_cast<std::size_t>(sh.team));
+  ASSERT_EQ(sh.foreign_pairs.size(), static_cast<std::size_t>(sh.team));
   ASSERT_EQ(sh.exports.size(), static_cast<std::size_t>(sh.team));
   ASSERT_EQ(sh.halo.size(), static_cast<std::size_t>(sh.team));
   std::vector<std::vector<int>> filled(static_cast<std::size_t>(sh.team));
@@ -106,11 +106,14 @@ void expect_shares_well_formed(const NeighborList& list) {
       }
     EXPECT_EQ(m, sh.partner_place[tu].size()) << "thread " << t;
     EXPECT_EQ(wrong, 0u) << "thread " << t << ": partners read from the wrong place";
-    ASSERT_EQ(sh.foreign_slot[tu].size(), sh.foreign[tu].size());
+    ASSERT_EQ(sh.foreign_pairs[tu].size(), sh.foreign[tu].size());
     for (std::size_t f = 0; f < sh.foreign[tu].size(); ++f) {
-      const std::uint32_t slot = sh.foreign_slot[tu][f];
-      ASSERT_LT(slot, remote.size());
-      EXPECT_EQ(remote[slot], list.owners()[sh.foreign[tu][f]]) << "thread " << t << ", foreign entry " << f;
+      const ForceShares::ForeignPair& e = sh.foreign_pairs[tu][f];
+      const std::uint32_t k = sh.foreign[tu][f];
+      EXPECT_EQ(e.row, list.owners()[k]) << "thread " << t << ", foreign entry " << f;
+      EXPECT_EQ(e.partner, list.indices()[k]) << "thread " << t << ", foreign entry " << f;
+      ASSERT_LT(e.slot, remote.size());
+      EXPECT_EQ(remote[e.slot], e.row) << "thread " << t << ", foreign entry " << f;
     }
   }
   for (int u = 0; u < sh.team; ++u)

@@ -127,7 +127,7 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
           }
         }
       for (std::size_t f = 0; f < shares.foreign[tu].size(); ++f) {
-        read_at(n32 + shares.foreign_slot[tu][f]);
+        read_at(n32 + shares.foreign_pairs[tu][f].slot);
         read_at(indices[shares.foreign[tu][f]]);
         add_to(indices[shares.foreign[tu][f]]);
       }
