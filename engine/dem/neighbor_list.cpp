@@ -459,19 +459,24 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
         slot[indices[k]] = 1;
       }
     }
+    // These lists are kept between builds: sized exactly (tight_resize.hpp), not doubled.
     auto& r = out.remote[tu];
-    r.clear();
+    resize_tight(r, static_cast<std::size_t>(std::count_if(slot.begin(), slot.end(), [](std::uint32_t s) { return s != 0; })));
+    std::uint32_t s_next = 0;
     for (std::size_t p = 0; p < n; ++p)
       if (slot[p] != 0) {
-        r.push_back(static_cast<std::uint32_t>(p));
-        slot[p] = static_cast<std::uint32_t>(r.size());
+        r[s_next++] = static_cast<std::uint32_t>(p);
+        slot[p] = s_next;
       }
     auto& place = out.partner_place[tu];
-    place.clear();
+    std::size_t own_entries = 0;
+    for (const ForceShares::Rows& rows : out.rows[tu]) own_entries += offsets[rows.end] - offsets[rows.begin];
+    resize_tight(place, own_entries);
+    std::size_t m = 0;
     for (const ForceShares::Rows& rows : out.rows[tu])
       for (std::uint32_t k = offsets[rows.begin]; k < offsets[rows.end]; ++k) {
         const std::uint32_t j = indices[k];
-        place.push_back(out.mine(j, t) ? j : static_cast<std::uint32_t>(n) + slot[j] - 1);
+        place[m++] = out.mine(j, t) ? j : static_cast<std::uint32_t>(n) + slot[j] - 1;
       }
     auto& fp = out.foreign_pairs[tu];
     fp.resize(f.size());
@@ -481,12 +486,15 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
   // Each exporter lists the copies it makes, reader by reader in slot order.
   for_each_member(team, [&](int u) {
     auto& e = out.exports[static_cast<std::size_t>(u)];
-    e.clear();
+    std::size_t count = 0;
+    for (const auto& r : out.remote)
+      count += static_cast<std::size_t>(std::count_if(r.begin(), r.end(), [&](std::uint32_t p) { return out.mine(p, u); }));
+    resize_tight(e, count);
+    std::size_t m = 0;
     for (int t = 0; t < team; ++t) {
       const auto& r = out.remote[static_cast<std::size_t>(t)];
       for (std::size_t s = 0; s < r.size(); ++s)
-        if (out.mine(r[s], u))
-          e.push_back({r[s], static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(t)});
+        if (out.mine(r[s], u)) e[m++] = {r[s], static_cast<std::uint32_t>(s), static_cast<std::uint32_t>(t)};
     }
   });
 }
