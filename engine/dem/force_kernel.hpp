@@ -297,6 +297,21 @@ inline void compute_forces(StepContext& ctx, NoShear) {
   }
 }
 
+// A half list's team split run by the calling thread alone, share after share: the same sums as
+// compute_forces. What the split costs in work without the parallelism (vem bench's phase
+// table): the shares' foreign entries are evaluated twice, and every entry asks where its
+// partner is. A list of one share (or a full list) takes compute_forces.
+inline void compute_forces_shares_in_turn(StepContext& ctx) {
+  ForceShares& shares = ctx.neighbors.force_shares();
+  if (ctx.neighbors.kind() != ListKind::half || shares.team < 2 ||
+      shares.thread_of_block.size() * kForceRows < ctx.state.size()) {
+    compute_forces(ctx, NoShear{});
+    return;
+  }
+  for (int t = 0; t < shares.team; ++t) detail::export_halo(ctx.state, shares, t);
+  for (int t = 0; t < shares.team; ++t) detail::half_share(ctx, shares, t);
+}
+
 // Frictional: adds the shear spring (one per list entry, in `springs`) and the torques.
 // The contact point sits at a_i = r_i - U_n/2 from the centre of i along -n.
 inline void compute_forces(StepContext& ctx, IncrementalShear, std::vector<Vec3>& springs) {

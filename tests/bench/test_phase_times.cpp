@@ -3,6 +3,8 @@
 // compared with a bound: timings belong to `vem bench`.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 #include "phase_times.hpp"
@@ -10,17 +12,17 @@
 namespace vem::bench {
 namespace {
 
-vem::dem::System lattice(double mu, vem::dem::DampingKind damping) {
+vem::dem::System lattice(double mu, vem::dem::DampingKind damping, int side = 12) {
   vem::dem::EngineConfig cfg;
   cfg.species = {{"S", 1000.0, 1e3, mu > 0 ? 1e3 : 0.0, mu}};
-  cfg.box = vem::dem::PeriodicBox::cube(12.0);
+  cfg.box = vem::dem::PeriodicBox::cube(side);
   cfg.skin = 0.05;
   cfg.damping = {damping, 0.5, 1.0, {}};
   cfg.inertia = {vem::dem::InertiaKind::floor, 1.0, 0};
   vem::dem::ParticleState s;
-  for (int z = 0; z < 12; ++z)
-    for (int y = 0; y < 12; ++y)
-      for (int x = 0; x < 12; ++x) {
+  for (int z = 0; z < side; ++z)
+    for (int y = 0; y < side; ++y)
+      for (int x = 0; x < side; ++x) {
         s.position.push_back({x + 0.5, y + 0.5, z + 0.5});
         s.radius.push_back(0.505);
         s.species.push_back(0);
@@ -39,6 +41,19 @@ TEST(PhaseTimes, EveryPartIsRunForEveryDamping) {
       EXPECT_TRUE(std::isfinite(ns));
     }
   }
+}
+
+// The split's work is timed only where the force pass splits: on two threads and enough
+// particles (16^3 = kParallelMin), not on one.
+TEST(PhaseTimes, TheSharesInTurnAreTimedWhereTheForcePassSplits) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  EXPECT_EQ(time_phases(lattice(0.0, vem::dem::DampingKind::viscous, 16), 2).shares_in_turn_ns, 0.0);
+  omp_set_num_threads(2);
+  const PhaseTimes two = time_phases(lattice(0.0, vem::dem::DampingKind::viscous, 16), 2);
+  omp_set_num_threads(saved);
+  EXPECT_GT(two.shares_in_turn_ns, 0.0);
+  EXPECT_TRUE(std::isfinite(two.shares_in_turn_ns));
 }
 
 TEST(PhaseTimes, RefusesAFrictionalSystemAndNoRepeats) {

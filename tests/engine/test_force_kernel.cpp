@@ -149,6 +149,32 @@ TEST(ForceKernel, HalfListGivesTheFormulasBitsOnEveryTeam) {
   omp_set_num_threads(saved);
 }
 
+// The team's shares run in turn on one thread (what vem bench times as the split's work) give
+// the parallel pass's bits, for teams of 2 - 4; a list of one share falls back to the pass.
+TEST(ForceKernel, SharesInTurnGiveTheParallelPassBits) {
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2, 3, 4}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads");
+    omp_set_num_threads(threads);
+    Packing p(20000);
+    NeighborList list(0.1, ListKind::half);
+    list.build(p.state, p.box);
+    ASSERT_EQ(list.force_shares().team, threads);
+    StepContext ctx{p.state, p.box, p.pairs, list, 1e-3};
+    compute_forces(ctx, NoShear{});
+    const std::vector<Vec3> parallel = p.state.force;
+    for (Vec3& f : p.state.force) f = Vec3{1.0, 2.0, 3.0};  // the pass must overwrite every force
+    compute_forces_shares_in_turn(ctx);
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < parallel.size(); ++i) {
+      const Vec3 &a = p.state.force[i], &b = parallel[i];
+      differ += !(same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z));
+    }
+    EXPECT_EQ(differ, 0u);
+  }
+  omp_set_num_threads(saved);
+}
+
 // A list built for one team and forces computed on another (the thread count changed since the
 // build): one thread does it all, the same bits.
 TEST(ForceKernel, HalfListBuiltForAnotherTeamGivesTheSameBits) {

@@ -50,6 +50,8 @@ PhaseTimes time_phases(const vem::dem::System& sys, int repeats) {
   PhaseTimes t;
   t.build_ns = fastest_ns(repeats, n, [&] { list.build(st, sys.box()); });
   t.forces_ns = fastest_ns(repeats, n, [&] { compute_forces(ctx, NoShear{}); });
+  if (list.force_shares().split_now(n))
+    t.shares_in_turn_ns = fastest_ns(repeats, n, [&] { compute_forces_shares_in_turn(ctx); });
   double worst = 0.0;
   t.measure_ns = fastest_ns(repeats, n, [&] { worst = std::max(worst, list.displacement(st, sys.box()).worst); });
   if (!(worst < std::numeric_limits<double>::infinity())) throw std::logic_error("time_phases: the list was not built");

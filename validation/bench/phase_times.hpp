@@ -6,7 +6,10 @@
 //   forces   compute_forces (the pair pass);
 //   update   integrate with the system's damping (leapfrog, largest speed; without the kinetic
 //            energy, which the stepper sums at one step in kEnergyEvery);
-//   measure  NeighborList::displacement (one measurement of the rebuild rule).
+//   measure  NeighborList::displacement (one measurement of the rebuild rule);
+//   shares   compute_forces_shares_in_turn: on a team of several, the force pass's shares run
+//            one after another by one thread (what the split costs in work, without the
+//            parallelism); 0 where the list does not split.
 // Each is run `repeats` times and its fastest run kept: on a shared machine the fastest is the
 // one least disturbed. A step costs forces + update, plus a build and a measurement as often as a
 // run does them; `vem bench` prints that sum beside the step it timed, so the parts can be read
@@ -17,7 +20,7 @@ namespace vem::bench {
 
 struct PhaseTimes {
   // ns per particle for one call of each part.
-  double build_ns = 0.0, forces_ns = 0.0, update_ns = 0.0, measure_ns = 0.0;
+  double build_ns = 0.0, forces_ns = 0.0, update_ns = 0.0, measure_ns = 0.0, shares_in_turn_ns = 0.0;
   // ns per particle-step at `builds` and `measurements` per step.
   double step_ns(double builds, double measurements) const {
     return forces_ns + update_ns + builds * build_ns + measurements * measure_ns;

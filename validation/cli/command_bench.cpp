@@ -322,7 +322,8 @@ int run(const BenchArgs& a, const std::string& command_line) {
        << against.str();
   // Each part of the step timed on its own on the same states (phase_times.hpp), weighted by how
   // often the timed runs did it, beside the timed step.
-  std::ostringstream phases;
+  std::ostringstream phases, split;
+  std::map<std::string, double> forces_one;  // by state and damping: the one-thread pass
   for (const auto& s : samples) {
     if (s.code != "engine") continue;
     omp_set_num_threads(s.threads);
@@ -337,6 +338,16 @@ int run(const BenchArgs& a, const std::string& command_line) {
                   builds * p.build_ns, p.measure_ns, measurements * p.measure_ns,
                   100.0 * builds * p.build_ns / sum, sum, sum / timed);
     phases << line;
+    const std::string key = s.state + " " + s.damping;
+    if (s.threads == 1) forces_one[key] = p.forces_ns;
+    const auto one = forces_one.find(key);
+    if (s.threads > 1 && p.shares_in_turn_ns > 0.0 && one != forces_one.end()) {
+      std::snprintf(line, sizeof line, "| %s | %s | %d | %.1f | %.1f | %.0f %% | %.1f | %.2fx | %.2fx |\n", s.state.c_str(),
+                    s.damping.c_str(), s.threads, one->second, p.shares_in_turn_ns,
+                    100.0 * (p.shares_in_turn_ns / one->second - 1.0), p.forces_ns, one->second / p.forces_ns,
+                    s.threads * one->second / p.shares_in_turn_ns);
+      split << line;
+    }
   }
   if (!phases.str().empty())
     md << "\nWhere the step's time goes: each part timed on its own on the same state (validation/bench/phase_times.hpp; "
@@ -346,6 +357,15 @@ int run(const BenchArgs& a, const std::string& command_line) {
           "one measurement | measurements, per step | build share | sum, ns per particle-step | sum / timed step |\n"
           "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
        << phases.str();
+  if (!split.str().empty())
+    md << "\nThe force pass's split among the threads, in work: its shares run one after another by one thread "
+          "(compute_forces_shares_in_turn: the foreign entries evaluated by both threads, every partner's place "
+          "asked), against the one-thread pass; the team's pass against it; and the most the split allows on that "
+          "team (threads x the one-thread pass / the shares in turn: its shares in perfect parallel), ns per particle, "
+          "the fastest of 20 calls:\n\n"
+       << "| state | damping | threads | forces, one thread | the shares in turn, one thread | extra work | forces on "
+          "the team | the team's gain | the most the split allows |\n|---|---|---|---|---|---|---|---|---|\n"
+       << split.str();
   // The cache lines a step on several threads hands between the cores, on the model of
   // thread_traffic.hpp, for each state as the timed runs list it (after one step).
   std::ostringstream traffic;
