@@ -71,9 +71,7 @@ struct ForceShares {
   std::vector<std::vector<Rows>> rows;                 // per thread: its stretches, ascending
   std::vector<std::vector<std::uint32_t>> foreign;     // per thread: entries, ascending
   // per thread: the other threads' particles whose positions its force pass reads (its rows'
-  // partners, its foreign entries' rows), ascending. The other cores moved them in the last
-  // update, so each is a cache line to fetch from there: the pass asks for them all at its start
-  // (force_kernel.hpp) rather than one at a time as the walk meets them.
+  // partners, its foreign entries' rows), ascending: its halo's slots, in that order.
   std::vector<std::vector<std::uint32_t>> remote;
   // The halo: thread t reads remote[t][s]'s position at halo[t][s]. Scattered through their
   // owners' arrays, those positions were lines the other core had just written, met one by one;
