@@ -82,10 +82,10 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   auto each_line = [&](std::size_t i, auto&& f) {
     for (std::size_t l = i * vec3 / kLine; l <= (i * vec3 + vec3 - 1) / kLine; ++l) f(l);
   };
-  // Each reader's halo (ForceShares::halo), an array of its own.
+  // Each reader's halo (ForceShares::halo), an array of Vec3 of its own: a slot's lines as a
+  // particle's are.
   std::vector<Lines> halo;
   for (const auto& r : shares.remote) halo.emplace_back((r.size() * vec3 + kLine - 1) / kLine);
-  auto each_halo_line = [&](std::size_t slot, auto&& f) { each_line(slot, f); };
   const auto& offsets = list.offsets();
   const auto& indices = list.indices();
   const auto& owners = list.owners();
@@ -106,13 +106,13 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
     for (int u = 0; u < team && team > 1; ++u)  // the force pass's start: the owners fill the halos
       for (const auto& e : shares.exports[static_cast<std::size_t>(u)]) {
         each_line(e.particle, [&](std::size_t l) { position.read(l, u); });
-        each_halo_line(e.slot, [&](std::size_t l) { halo[e.reader].write(l, u); });
+        each_line(e.slot, [&](std::size_t l) { halo[e.reader].write(l, u); });
       }
     for (int t = 0; t < team; ++t) {  // forces: the other threads' positions from t's halo
       const auto tu = static_cast<std::size_t>(t);
       auto read_at = [&](std::uint32_t place) {
         if (place < n32) each_line(place, [&](std::size_t l) { position.read(l, t); });
-        else each_halo_line(place - n32, [&](std::size_t l) { halo[tu].read(l, t); });
+        else each_line(place - n32, [&](std::size_t l) { halo[tu].read(l, t); });
       };
       auto add_to = [&](std::uint32_t j) { each_line(j, [&](std::size_t l) { force.read(l, t); force.write(l, t); }); };
       std::size_t m = 0;  // t's entries, in order: partner_place's index

@@ -324,6 +324,7 @@ int run(const BenchArgs& a, const std::string& command_line) {
   // often the timed runs did it, beside the timed step.
   std::ostringstream phases, split;
   std::map<std::string, double> forces_one;  // by state and damping: the one-thread pass
+  std::vector<std::pair<const Sample*, vem::bench::PhaseTimes>> team_phases;  // the split's table, after
   for (const auto& s : samples) {
     if (s.code != "engine") continue;
     omp_set_num_threads(s.threads);
@@ -338,16 +339,18 @@ int run(const BenchArgs& a, const std::string& command_line) {
                   builds * p.build_ns, p.measure_ns, measurements * p.measure_ns,
                   100.0 * builds * p.build_ns / sum, sum, sum / timed);
     phases << line;
-    const std::string key = s.state + " " + s.damping;
-    if (s.threads == 1) forces_one[key] = p.forces_ns;
-    const auto one = forces_one.find(key);
-    if (s.threads > 1 && p.shares_in_turn_ns > 0.0 && one != forces_one.end()) {
-      std::snprintf(line, sizeof line, "| %s | %s | %d | %.1f | %.1f | %.0f %% | %.1f | %.2fx | %.2fx |\n", s.state.c_str(),
-                    s.damping.c_str(), s.threads, one->second, p.shares_in_turn_ns,
-                    100.0 * (p.shares_in_turn_ns / one->second - 1.0), p.forces_ns, one->second / p.forces_ns,
-                    s.threads * one->second / p.shares_in_turn_ns);
-      split << line;
-    }
+    if (s.threads == 1) forces_one[s.state + " " + s.damping] = p.forces_ns;
+    else if (p.shares_in_turn_ns > 0.0) team_phases.emplace_back(&s, p);
+  }
+  // Against the one-thread pass of the same state and damping, whichever order --threads gave.
+  for (const auto& [s, p] : team_phases) {
+    const auto one = forces_one.find(s->state + " " + s->damping);
+    if (one == forces_one.end()) continue;
+    std::snprintf(line, sizeof line, "| %s | %s | %d | %.1f | %.1f | %.0f %% | %.1f | %.2fx | %.2fx |\n", s->state.c_str(),
+                  s->damping.c_str(), s->threads, one->second, p.shares_in_turn_ns,
+                  100.0 * (p.shares_in_turn_ns / one->second - 1.0), p.forces_ns, one->second / p.forces_ns,
+                  s->threads * one->second / p.shares_in_turn_ns);
+    split << line;
   }
   if (!phases.str().empty())
     md << "\nWhere the step's time goes: each part timed on its own on the same state (validation/bench/phase_times.hpp; "
