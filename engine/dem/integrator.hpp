@@ -213,6 +213,17 @@ StepSums integrate_block(ParticleState& s, const PeriodicBox& box_in, const Damp
   return StepSums{0.5 * twice_ke, speed_squared};
 }
 
+// Thread t's particles of the force shares, without the kinetic energy (its force pass wrote
+// their forces): the unchecked update's share.
+template <class Damping>
+StepSums integrate_share(ParticleState& s, const PeriodicBox& box, const Damping& damping, const double dt,
+                         const ForceShares& shares, int t) {
+  StepSums mine;
+  for (const ForceShares::Rows& r : shares.rows[static_cast<std::size_t>(t)])
+    mine += integrate_block<false, false>(s, box, damping, dt, r.begin, r.end);
+  return mine;
+}
+
 }  // namespace detail
 
 template <bool kEnergy = true, class Damping>
@@ -231,10 +242,7 @@ StepSums integrate(StepContext& ctx, const Damping& damping, std::vector<StepSum
       const int team = shares.team;
       scratch.assign(static_cast<std::size_t>(team), StepSums{});
       for_each_member(team, [&](int t) {
-        StepSums mine;
-        for (const ForceShares::Rows& r : shares.rows[static_cast<std::size_t>(t)])
-          mine += detail::integrate_block<false, false>(s, box, damping, dt, r.begin, r.end);
-        scratch[static_cast<std::size_t>(t)] = mine;
+        scratch[static_cast<std::size_t>(t)] = detail::integrate_share(s, box, damping, dt, shares, t);
       });
       StepSums all;
       for (const StepSums& p : scratch) all += p;

@@ -8,6 +8,7 @@
 #include "force_kernel.hpp"
 #include "integrator.hpp"
 #include "rebuild_schedule.hpp"
+#include "shares_step.hpp"
 
 namespace vem::dem {
 
@@ -77,12 +78,17 @@ class StepperImpl final : public Stepper {
         rebuild(ctx);
         schedule_.rebuilt(ctx);
       }
-      if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
-      else compute_forces(ctx, Shear{});
       // The kinetic energy at the last step (what the caller reads) and at every kEnergyEvery-th
       // of the call: the blow-up check. It feeds nothing back, so the trajectory is the same.
       const bool energy = n + 1 == steps || (n + 1) % kEnergyEvery == 0;
-      const StepSums sums = energy ? integrate<true>(ctx, damping_, scratch_) : integrate<false>(ctx, damping_, scratch_);
+      StepSums sums;
+      if (!Shear::kHasState && !energy && shares_step_applies(ctx)) {
+        sums = forces_and_update_in_shares(ctx, damping_, scratch_);  // one region: shares_step.hpp
+      } else {
+        if constexpr (Shear::kHasState) compute_forces(ctx, Shear{}, store_.springs);
+        else compute_forces(ctx, Shear{});
+        sums = energy ? integrate<true>(ctx, damping_, scratch_) : integrate<false>(ctx, damping_, scratch_);
+      }
       due = schedule_.after_step(ctx, sums.speed_squared, ctx.dt);
       if (!energy) continue;
       ke = sums.kinetic_energy;
