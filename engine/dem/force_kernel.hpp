@@ -189,14 +189,15 @@ inline void full_rows(StepContext& ctx, std::size_t block) {
   buf.flush<false, false>(a.force);
 }
 
-// Half list on one thread: every entry, both particles.
+// Half list on one thread: every entry in the list's order (the interior part, then the
+// boundary part), both particles.
 inline void half_all(StepContext& ctx) {
   const PairArrays a(ctx);
   const PeriodicBox box = ctx.box;
   ContactBuffer buf;
   const std::size_t n = ctx.state.size();
   for (std::size_t i = 0; i < n; ++i) a.force[i] = Vec3{};
-  walk<false, true>(a, box, a.offsets[0], a.offsets[n], buf, [&a](std::uint32_t k) {
+  walk<false, true>(a, box, 0, static_cast<std::uint32_t>(ctx.neighbors.entries()), buf, [&a](std::uint32_t k) {
     const std::uint32_t i = a.owners[k], j = a.indices[k];
     return EntryView{i, j, flat(a.position, i), flat(a.position, j), i, j};
   });
@@ -211,52 +212,43 @@ inline void export_halo(const ParticleState& state, ForceShares& shares, int t) 
     shares.halo[e.reader][e.slot] = x[e.particle];
 }
 
-// Half list, thread t of the shares' team: its rows' entries, with the foreign entries merged in
-// at their places in entry order; the other threads' particles read from its halo.
-inline void half_share(StepContext& ctx, const ForceShares& shares, int t) {
+// Half list, thread t of the shares' team: its rows' interior entries (only its own particles),
+// then, once `halo_ready()` returns (the other threads have filled its halo), the boundary
+// entries that name one of its particles, in entry order, the others' particles read from the
+// halo: each of its particles' sums in the list's order, as half_all makes it.
+template <class HaloReady>
+inline void half_share(StepContext& ctx, const ForceShares& shares, int t, HaloReady&& halo_ready) {
   const PairArrays a(ctx);
   const PeriodicBox box = ctx.box;
   ContactBuffer buf;
   const auto tu = static_cast<std::size_t>(t);
-  const auto n = static_cast<std::uint32_t>(ctx.state.size());
-  const Vec3* halo = shares.halo[tu].data();
-  // The halo is lines the other cores have just written: asked for all at once, they overlap.
-  {
-    const char* h = reinterpret_cast<const char*>(halo);
-    const std::size_t bytes = shares.halo[tu].size() * sizeof(Vec3);
-    for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(h + b);
-  }
   const auto& rows = shares.rows[tu];
   for (const ForceShares::Rows& r : rows)
     for (std::uint32_t i = r.begin; i < r.end; ++i) a.force[i] = Vec3{};
-  const auto& foreign = shares.foreign[tu];
-  const ForceShares::ForeignPair* foreign_pairs = shares.foreign_pairs[tu].data();
-  // A foreign entry's row is another thread's (read from the halo), its partner always t's.
-  const auto foreign_entry = [&](std::uint32_t f) {
-    const ForceShares::ForeignPair e = foreign_pairs[f];
-    return EntryView{e.row, e.partner, flat(halo, e.slot), flat(a.position, e.partner), kElsewhere, e.partner};
-  };
-  std::uint32_t f = 0;
-  const auto foreign_count = static_cast<std::uint32_t>(foreign.size());
-  auto foreign_before = [&](std::uint32_t k_end) {
-    std::uint32_t f_end = f;
-    while (f_end < foreign_count && foreign[f_end] < k_end) ++f_end;
-    walk<true, true>(a, box, f, f_end, buf, foreign_entry);
-    f = f_end;
-  };
-  // A row of its stretches is its own; its partner t's (place < n) or read from the halo.
-  const std::uint32_t* place = shares.partner_place[tu].data();
+  const Vec3* halo = shares.halo[tu].data();
+  bool first = true;
   for (const ForceShares::Rows& r : rows) {
-    foreign_before(a.offsets[r.begin]);
-    const std::uint32_t k0 = a.offsets[r.begin];
-    walk<true, true>(a, box, k0, a.offsets[r.end], buf, [&a, place, halo, n, k0](std::uint32_t k) {
-      const std::uint32_t i = a.owners[k], j = a.indices[k], p = place[k - k0];
-      const bool own = p < n;
-      return EntryView{i, j, flat(a.position, i), own ? flat(a.position, p) : flat(halo, p - n), i, own ? p : kElsewhere};
+    walk<false, true>(a, box, a.offsets[r.begin], a.offsets[r.end], buf, [&a](std::uint32_t k) {
+      const std::uint32_t i = a.owners[k], j = a.indices[k];
+      return EntryView{i, j, flat(a.position, i), flat(a.position, j), i, j};
     });
-    place += a.offsets[r.end] - k0;
+    // The halo is lines the other cores have just written: asked for all at once, here, they
+    // arrive while the rest of the interior is walked.
+    if (first) {
+      const char* h = reinterpret_cast<const char*>(halo);
+      const std::size_t bytes = shares.halo[tu].size() * sizeof(Vec3);
+      for (std::size_t b = 0; b < bytes; b += 64) __builtin_prefetch(h + b);
+      first = false;
+    }
   }
-  foreign_before(kElsewhere);
+  halo_ready();
+  const ForceShares::Boundary* boundary = shares.boundary[tu].data();
+  const auto n = static_cast<std::uint32_t>(ctx.state.size());
+  const auto at = [&a, halo, n](std::uint32_t place) { return place < n ? flat(a.position, place) : flat(halo, place - n); };
+  walk<true, true>(a, box, 0, static_cast<std::uint32_t>(shares.boundary[tu].size()), buf, [boundary, n, &at](std::uint32_t m) {
+    const ForceShares::Boundary& e = boundary[m];
+    return EntryView{e.i, e.j, at(e.place_i), at(e.place_j), e.place_i < n ? e.i : kElsewhere, e.place_j < n ? e.j : kElsewhere};
+  });
   buf.flush<true, true>(a.force);
 }
 
@@ -286,8 +278,9 @@ inline void compute_forces(StepContext& ctx, NoShear) {
     if (omp_get_num_threads() == shares.team) {
       const int t = omp_get_thread_num();
       detail::export_halo(ctx.state, shares, t);
+      detail::half_share(ctx, shares, t, [] {
 #pragma omp barrier
-      detail::half_share(ctx, shares, t);
+      });
     } else if (omp_get_thread_num() == 0) {
       detail::half_all(ctx);
     }
@@ -299,17 +292,16 @@ inline void compute_forces(StepContext& ctx, NoShear) {
 
 // A half list's team split run by the calling thread alone, share after share: the same sums as
 // compute_forces. What the split costs in work without the parallelism (vem bench's phase
-// table): the shares' foreign entries are evaluated twice, and every entry asks where its
-// partner is. A list of one share (or a full list) takes compute_forces.
+// table): the boundary entries across two threads are evaluated by both, and those entries read
+// where their particles are. A list of one share (or a full list) takes compute_forces.
 inline void compute_forces_shares_in_turn(StepContext& ctx) {
   ForceShares& shares = ctx.neighbors.force_shares();
-  if (ctx.neighbors.kind() != ListKind::half || shares.team < 2 ||
-      shares.thread_of_block.size() * kForceRows < ctx.state.size()) {
+  if (ctx.neighbors.kind() != ListKind::half || shares.team < 2 || !shares.covers(ctx.state.size())) {
     compute_forces(ctx, NoShear{});
     return;
   }
   for (int t = 0; t < shares.team; ++t) detail::export_halo(ctx.state, shares, t);
-  for (int t = 0; t < shares.team; ++t) detail::half_share(ctx, shares, t);
+  for (int t = 0; t < shares.team; ++t) detail::half_share(ctx, shares, t, [] {});
 }
 
 // Frictional: adds the shear spring (one per list entry, in `springs`) and the torques.

@@ -350,10 +350,16 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   const int threads = n >= static_cast<std::size_t>(kParallelMin) ? thread_count() : 1;
   offsets_.resize(n + 1);
   offsets_[0] = 0;
+  boundary_offsets_.resize(n + 1);
+  // Half lists of several domains split each row into its two parts once every row's length is
+  // known (the domains balance the rows' costs); the others hold one part.
+  const bool split = kind_ == ListKind::half && static_cast<long long>((n + kForceRows - 1) / kForceRows) >= kForceMinBlocks;
+  if (!split) domain_of_block_.assign((n + kForceRows - 1) / kForceRows, 0);
   // Rows are scanned in particle order (Morton order within a species: consecutive rows share
   // their candidates in cache). On one thread they are written in place; on several, each
   // thread takes the same share of every species' run, as the force passes do (Segments), into
-  // a buffer of its own, and the buffers are then copied into place by the same threads.
+  // a buffer of its own, and the buffers are then copied into place by the same threads, each
+  // row's interior entries to the first part and its boundary entries to the second.
   bool in_place = false;
 #pragma omp parallel num_threads(threads)
   {
@@ -380,59 +386,137 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
 #pragma omp single
       {
         for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-        resize_tight(indices_, offsets_[n]);
-        resize_tight(owners_, offsets_[n]);
+        if (split) force_domains(offsets_, runs_, domain_of_block_);
       }
+      // Each row's interior length, in boundary_offsets_[i + 1] until split_offsets.
       std::size_t pos = 0;
       for (std::size_t r = 0; r < runs_.count; ++r) {
         const auto [begin, end] = share_of(runs_, r, t, team);
-        const std::size_t count = offsets_[end] - offsets_[begin];
-        std::copy(rows.begin() + static_cast<std::ptrdiff_t>(pos), rows.begin() + static_cast<std::ptrdiff_t>(pos + count),
-                  indices_.begin() + offsets_[begin]);
-        pos += count;
-        for (std::size_t i = begin; i < end; ++i)
-          std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
+        for (std::size_t i = begin; i < end; ++i) {
+          boundary_offsets_[i + 1] = interior_count(i, rows.data() + pos);
+          pos += offsets_[i + 1] - offsets_[i];
+        }
+      }
+#pragma omp barrier
+#pragma omp single
+      {
+        split_offsets(n);
+        resize_tight(indices_, boundary_offsets_[n]);
+        resize_tight(owners_, boundary_offsets_[n]);
+      }
+      pos = 0;
+      for (std::size_t r = 0; r < runs_.count; ++r) {
+        const auto [begin, end] = share_of(runs_, r, t, team);
+        for (std::size_t i = begin; i < end; ++i) pos += place_row(i, rows.data() + pos);
+        fill_owners(begin, end);
       }
     }
   }
   if (in_place) {
     resize_tight(owners_, indices_.size());
-    for (std::size_t i = 0; i < n; ++i)
-      std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
+    if (split) {
+      // The rows were written in place, in one part: owners_ holds a copy of them while they are
+      // placed in their two parts, then its own values.
+      force_domains(offsets_, runs_, domain_of_block_);
+      for (std::size_t i = 0; i < n; ++i) boundary_offsets_[i + 1] = interior_count(i, indices_.data() + offsets_[i]);
+      std::copy(indices_.begin(), indices_.end(), owners_.begin());
+      split_offsets(n);
+      std::size_t row_start = 0;  // in the copy, whose rows follow one another
+      for (std::size_t i = 0; i < n; ++i) row_start += place_row(i, owners_.data() + row_start);
+    } else {
+      std::fill(boundary_offsets_.begin(), boundary_offsets_.end(), offsets_[n]);
+    }
+    fill_owners(0, n);
   }
-  share_force_rows(offsets_, indices_, owners_, runs_, kind_ == ListKind::half ? team_size_now() : 1, shares_);
+  share_force_rows(n, offsets_[n], indices_, owners_, domain_of_block_, kind_ == ListKind::half ? team_size_now() : 1,
+                   shares_);
   ++builds_;
 }
 
-void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vector<std::uint32_t>& indices,
-                      const std::vector<std::uint32_t>& owners, const Segments& runs, int team, ForceShares& out) {
+std::uint32_t NeighborList::interior_count(std::size_t i, const std::uint32_t* row) const {
+  const std::uint8_t* domain = domain_of_block_.data();
+  const std::uint8_t d = domain[i / kForceRows];
+  const std::uint32_t length = offsets_[i + 1] - offsets_[i];
+  std::uint32_t in = 0;
+  for (std::uint32_t m = 0; m < length; ++m) in += domain[row[m] / kForceRows] == d;
+  return in;
+}
+
+void NeighborList::split_offsets(std::size_t n) {
+  // offsets_ from the rows' starts to their interior parts' starts; boundary_offsets_ from the
+  // interior lengths to the boundary parts' starts, after the last interior entry.
+  std::uint32_t row_start = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t next = offsets_[i + 1], in = boundary_offsets_[i + 1];
+    offsets_[i + 1] = offsets_[i] + in;
+    boundary_offsets_[i + 1] = (next - row_start) - in;
+    row_start = next;
+  }
+  boundary_offsets_[0] = offsets_[n];
+  for (std::size_t i = 0; i < n; ++i) boundary_offsets_[i + 1] += boundary_offsets_[i];
+}
+
+std::size_t NeighborList::place_row(std::size_t i, const std::uint32_t* row) {
+  const std::uint8_t* domain = domain_of_block_.data();
+  const std::uint8_t d = domain[i / kForceRows];
+  std::uint32_t a = offsets_[i], b = boundary_offsets_[i];
+  const std::size_t length = (offsets_[i + 1] - a) + (boundary_offsets_[i + 1] - b);
+  for (std::size_t m = 0; m < length; ++m) {
+    const std::uint32_t j = row[m];
+    std::uint32_t& at = domain[j / kForceRows] == d ? a : b;
+    indices_[at++] = j;
+  }
+  return length;
+}
+
+void NeighborList::fill_owners(std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) {
+    std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
+    std::fill(owners_.begin() + boundary_offsets_[i], owners_.begin() + boundary_offsets_[i + 1], static_cast<std::uint32_t>(i));
+  }
+}
+
+void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::vector<std::uint8_t>& out) {
   const std::size_t n = offsets.size() - 1;
   const std::size_t blocks = (n + kForceRows - 1) / kForceRows;
-  if (static_cast<long long>(blocks) < kForceMinBlocks || team < 1) team = 1;
-  out.team = team;
-  const auto t_count = static_cast<std::size_t>(team);
-  out.rows.resize(t_count);
-  out.foreign.resize(t_count);
-  out.thread_of_block.assign(blocks, 0);
+  out.assign(blocks, 0);
+  if (static_cast<long long>(blocks) < kForceMinBlocks) return;
   const Segments in_blocks = runs.in_blocks(kForceRows);
   Segments whole;
   const Segments& split = block_runs(in_blocks, blocks, whole);
   const auto cost_before = force_cost_before(offsets, n);
-  for (int t = 0; t < team; ++t) {
-    auto& rows = out.rows[static_cast<std::size_t>(t)];
-    rows.clear();
+  for (int d = 0; d < kForceDomains; ++d)
     for (std::size_t r = 0; r < split.count; ++r) {
-      const auto [begin, end] = block_stretch(split, r, t, team, blocks, cost_before);
-      if (begin == end) continue;
-      std::fill(out.thread_of_block.begin() + static_cast<std::ptrdiff_t>(begin),
-                out.thread_of_block.begin() + static_cast<std::ptrdiff_t>(end), static_cast<std::uint16_t>(t));
-      rows.push_back({static_cast<std::uint32_t>(begin * kForceRows),
-                      static_cast<std::uint32_t>(std::min(n, end * kForceRows))});
+      const auto [begin, end] = block_stretch(split, r, d, kForceDomains, blocks, cost_before);
+      std::fill(out.begin() + static_cast<std::ptrdiff_t>(begin), out.begin() + static_cast<std::ptrdiff_t>(end),
+                static_cast<std::uint8_t>(d));
     }
+}
+
+void share_force_rows(std::size_t n, std::size_t interior_end, const std::vector<std::uint32_t>& indices,
+                      const std::vector<std::uint32_t>& owners, const std::vector<std::uint8_t>& domain_of_block,
+                      int team, ForceShares& out) {
+  const std::size_t blocks = (n + kForceRows - 1) / kForceRows;
+  const bool several = std::any_of(domain_of_block.begin(), domain_of_block.end(), [](std::uint8_t d) { return d != 0; });
+  if (!several || team < 1) team = 1;
+  out.team = team;
+  const auto t_count = static_cast<std::size_t>(team);
+  // Whole domains: thread t takes those d with d * team / kForceDomains == t.
+  out.thread_of_block.resize(blocks);
+  for (std::size_t b = 0; b < blocks; ++b)
+    out.thread_of_block[b] = static_cast<std::uint16_t>(static_cast<int>(domain_of_block[b]) * team / kForceDomains);
+  out.rows.resize(t_count);
+  for (auto& r : out.rows) r.clear();
+  for (std::size_t b = 0; b < blocks;) {
+    std::size_t e = b + 1;
+    while (e < blocks && out.thread_of_block[e] == out.thread_of_block[b]) ++e;
+    out.rows[out.thread_of_block[b]].push_back(
+        {static_cast<std::uint32_t>(b * kForceRows), static_cast<std::uint32_t>(std::min(n, e * kForceRows))});
+    b = e;
   }
   if (team == 1) {
-    for (auto* v : {&out.foreign, &out.remote, &out.partner_place}) v->assign(1, {});
-    out.foreign_pairs.assign(1, {});
+    out.remote.assign(1, {});
+    out.boundary.assign(1, {});
     out.exports.assign(1, {});
     out.halo.assign(1, {});
     return;
@@ -440,24 +524,22 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
   // Each thread gathers its own (its first touch puts them in its memory); a smaller team than
   // asked (inside another parallel region) shares the work out.
   const std::size_t entries = indices.size();
-  for (auto* v : {&out.remote, &out.partner_place}) v->resize(t_count);
-  out.foreign_pairs.resize(t_count);
+  out.remote.resize(t_count);
+  out.boundary.resize(t_count);
   out.exports.resize(t_count);
   out.halo.resize(t_count);
   for_each_member(team, [&](int t) {
     const auto tu = static_cast<std::size_t>(t);
-    auto& f = out.foreign[tu];
-    f.clear();
     // The other threads' particles t reads: marked, then numbered in ascending order (slot + 1).
     std::vector<std::uint32_t> slot(n, 0);
-    for (std::size_t k = 0; k < entries; ++k) {
-      const bool row_mine = out.mine(owners[k], t), partner_mine = out.mine(indices[k], t);
-      if (partner_mine && !row_mine) {
-        f.push_back(static_cast<std::uint32_t>(k));
-        slot[owners[k]] = 1;
-      } else if (row_mine && !partner_mine) {
-        slot[indices[k]] = 1;
-      }
+    std::size_t touching = 0;
+    for (std::size_t k = interior_end; k < entries; ++k) {
+      const std::uint32_t i = owners[k], j = indices[k];
+      const bool mine_i = out.mine(i, t), mine_j = out.mine(j, t);
+      if (!mine_i && !mine_j) continue;
+      ++touching;
+      if (!mine_i) slot[i] = 1;
+      if (!mine_j) slot[j] = 1;
     }
     // These lists are kept between builds: sized exactly (tight_resize.hpp), not doubled.
     auto& r = out.remote[tu];
@@ -468,19 +550,14 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
         r[s_next++] = static_cast<std::uint32_t>(p);
         slot[p] = s_next;
       }
-    auto& place = out.partner_place[tu];
-    std::size_t own_entries = 0;
-    for (const ForceShares::Rows& rows : out.rows[tu]) own_entries += offsets[rows.end] - offsets[rows.begin];
-    resize_tight(place, own_entries);
+    auto place = [&](std::uint32_t p) { return out.mine(p, t) ? p : static_cast<std::uint32_t>(n) + slot[p] - 1; };
+    auto& bd = out.boundary[tu];
+    resize_tight(bd, touching);
     std::size_t m = 0;
-    for (const ForceShares::Rows& rows : out.rows[tu])
-      for (std::uint32_t k = offsets[rows.begin]; k < offsets[rows.end]; ++k) {
-        const std::uint32_t j = indices[k];
-        place[m++] = out.mine(j, t) ? j : static_cast<std::uint32_t>(n) + slot[j] - 1;
-      }
-    auto& fp = out.foreign_pairs[tu];
-    fp.resize(f.size());
-    for (std::size_t m = 0; m < f.size(); ++m) fp[m] = {owners[f[m]], indices[f[m]], slot[owners[f[m]]] - 1};
+    for (std::size_t k = interior_end; k < entries; ++k) {
+      const std::uint32_t i = owners[k], j = indices[k];
+      if (out.mine(i, t) || out.mine(j, t)) bd[m++] = {i, j, place(i), place(j)};
+    }
     out.halo[tu].assign(r.size(), Vec3{});
   });
   // Each exporter lists the copies it makes, reader by reader in slot order.
@@ -500,16 +577,12 @@ void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vect
 }
 
 std::size_t ForceShares::memory_bytes() const {
-  std::size_t b = thread_of_block.capacity() * sizeof(std::uint16_t) + rows.capacity() * sizeof(rows[0]) +
-                  foreign.capacity() * sizeof(foreign[0]);
+  std::size_t b = thread_of_block.capacity() * sizeof(std::uint16_t) + rows.capacity() * sizeof(rows[0]);
   for (const auto& r : rows) b += r.capacity() * sizeof(Rows);
-  for (const auto& f : foreign) b += f.capacity() * sizeof(std::uint32_t);
-  b += foreign_pairs.capacity() * sizeof(foreign_pairs[0]);
-  for (const auto& f : foreign_pairs) b += f.capacity() * sizeof(ForeignPair);
-  for (const auto* lists : {&remote, &partner_place}) {
-    b += lists->capacity() * sizeof((*lists)[0]);
-    for (const auto& l : *lists) b += l.capacity() * sizeof(std::uint32_t);
-  }
+  b += remote.capacity() * sizeof(remote[0]);
+  for (const auto& r : remote) b += r.capacity() * sizeof(std::uint32_t);
+  b += boundary.capacity() * sizeof(boundary[0]);
+  for (const auto& e : boundary) b += e.capacity() * sizeof(Boundary);
   b += exports.capacity() * sizeof(exports[0]) + halo.capacity() * sizeof(halo[0]);
   for (const auto& e : exports) b += e.capacity() * sizeof(Export);
   for (const auto& h : halo) b += h.capacity() * sizeof(Vec3);
@@ -517,8 +590,9 @@ std::size_t ForceShares::memory_bytes() const {
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  std::size_t b = (offsets_.capacity() + indices_.capacity() + owners_.capacity()) * sizeof(std::uint32_t) +
-                  shares_.memory_bytes();
+  std::size_t b = (offsets_.capacity() + boundary_offsets_.capacity() + indices_.capacity() + owners_.capacity()) *
+                      sizeof(std::uint32_t) +
+                  domain_of_block_.capacity() + shares_.memory_bytes();
   for (const auto& rows : thread_rows_) b += rows.capacity() * sizeof(std::uint32_t);
   for (const auto& g : grids_) b += g.start.capacity() * sizeof(std::uint32_t) + g.packed.capacity() * sizeof(Grid::Entry);
   b += stencils_.capacity() * sizeof(Stencil);

@@ -26,6 +26,7 @@
 // within ceil((R_a + R_b + skin) / cell edge) in each direction: a wider stencil where
 // large particles meet small cells.
 #include <algorithm>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -44,17 +45,23 @@ enum class ListKind : std::uint8_t { full, half };
 int cell_index_1d(double x, double cell, double inv_cell, int n);
 
 // How the frictionless force pass (force_kernel.hpp) splits a half list among a team of threads.
-// Rows go in blocks of kForceRows; in every species run each thread takes one contiguous stretch
-// of blocks holding an equal share of the run's cost, a row's entries plus one (force_cost_before,
-// `first` a row's first entry, n + 1 of them), threaded from kForceMinBlocks blocks on. Thread t
-// adds every force on its own particles: those of the pairs its rows hold, and the reactions of
-// foreign[t], the entries of other threads' rows whose partner is one of its particles. Such an
-// entry is evaluated by both threads from the same operands, so each particle's sum is that of one
-// thread, term for term, in entry order. remote[t] names the other threads' particles it reads;
-// their owners copy those positions into t's halo, contiguous, at the start of each force pass,
-// and t reads them there (the halo holds the very values: the same operands, the same bits).
+// Rows go in blocks of kForceRows. From kForceMinBlocks blocks on (a size, not a team), the
+// particles fall into kForceDomains domains: in every species run, domain d takes one contiguous
+// stretch of blocks holding an equal share of the run's cost, a row's entries plus one
+// (force_cost_before, `first` a row's first entry, n + 1 of them). The list holds its entries in
+// two parts: first the interior entries (both particles in one domain), rows ascending, then the
+// boundary entries (particles in two domains), rows ascending; that is the force pass's order
+// (each particle's sum runs in it), on any team. A team takes whole domains (thread t those d
+// with d * team / kForceDomains == t): each thread adds every force on its own particles, those
+// of its rows' interior entries, which name only its particles, and those of the boundary
+// entries that name one of them (boundary[t], in entry order). A boundary entry across two
+// threads is evaluated by both from the same operands, so each particle's sum is that of one
+// thread, term for term. remote[t] names the other threads' particles it reads; their owners
+// copy those positions into t's halo, contiguous, at the start of each force pass, and t reads
+// them there (the halo holds the very values: the same operands, the same bits).
 inline constexpr std::size_t kForceRows = 64;
 inline constexpr long long kForceMinBlocks = kParallelMin / static_cast<long long>(kForceRows);
+inline constexpr int kForceDomains = 8;
 inline auto force_cost_before(const std::vector<std::uint32_t>& first, std::size_t n) {
   return [&first, n](std::size_t b) {
     const std::size_t i = std::min(n, b * kForceRows);
@@ -69,44 +76,47 @@ struct ForceShares {
   int team = 1;
   std::vector<std::uint16_t> thread_of_block;          // per block of kForceRows rows
   std::vector<std::vector<Rows>> rows;                 // per thread: its stretches, ascending
-  std::vector<std::vector<std::uint32_t>> foreign;     // per thread: entries, ascending
-  // per thread: the other threads' particles whose positions its force pass reads (its rows'
-  // partners, its foreign entries' rows), ascending: its halo's slots, in that order.
+  // per thread: the other threads' particles whose positions its force pass reads (the boundary
+  // entries' other particles), ascending: its halo's slots, in that order.
   std::vector<std::vector<std::uint32_t>> remote;
   // The halo: thread t reads remote[t][s]'s position at halo[t][s]. Scattered through their
   // owners' arrays, those positions were lines the other core had just written, met one by one;
   // copied by their owners into one contiguous array (`exports`), they arrive as a stream.
-  // partner_place[t]: for each entry of t's rows (its stretches in order, entry by entry), where
-  // the partner's position is read: j itself when it is t's, n + s when it is remote[t][s].
-  // foreign_pairs[t][f]: foreign entry f's row and partner (owners[k], indices[k], k = foreign[t][f])
-  // and the row's halo slot, side by side: the walk reads them in order, not at k.
   struct Export {
     std::uint32_t particle;  // the exporting thread's particle
     std::uint32_t slot;      // its place in the reader's halo
     std::uint32_t reader;    // the thread whose halo it is
   };
-  std::vector<std::vector<std::uint32_t>> partner_place;
-  struct ForeignPair {
-    std::uint32_t row, partner, slot;
+  // A boundary entry that names one of t's particles: its row i and partner j, and where each
+  // position is read (the particle itself when t's, n + its halo slot when not).
+  struct Boundary {
+    std::uint32_t i, j, place_i, place_j;
   };
-  std::vector<std::vector<ForeignPair>> foreign_pairs;
-  std::vector<std::vector<Export>> exports;  // per exporting thread, by reader then slot
-  std::vector<std::vector<Vec3>> halo;       // per reader; written each force pass
+  std::vector<std::vector<Boundary>> boundary;  // per thread, in entry order
+  std::vector<std::vector<Export>> exports;     // per exporting thread, by reader then slot
+  std::vector<std::vector<Vec3>> halo;          // per reader; written each force pass
   bool mine(std::size_t particle, int t) const { return thread_of_block[particle / kForceRows] == t; }
   // A team of more than one, the team a parallel region opened now gets, and shares covering all
   // n particles: the force pass splits by these shares (and the unchecked update follows them);
   // otherwise one thread does it all.
   bool split_now(std::size_t n) const {
-    return team > 1 && team == team_size_now() && thread_of_block.size() * kForceRows >= n;
+    return team > 1 && team == team_size_now() && covers(n);
   }
+  bool covers(std::size_t n) const { return thread_of_block.size() * kForceRows >= n; }
   std::size_t memory_bytes() const;
 };
 
-// The shares of a list of n rows (offsets, n + 1 of them; indices and owners, one per entry) among
-// `team` threads; a team of one when there are fewer than kForceMinBlocks blocks. The foreign
-// entries are gathered on `team` threads.
-void share_force_rows(const std::vector<std::uint32_t>& offsets, const std::vector<std::uint32_t>& indices,
-                      const std::vector<std::uint32_t>& owners, const Segments& runs, int team, ForceShares& out);
+// The domain of each block of a list of n rows (offsets: each row's first entry, n + 1 of them,
+// rows contiguous) split by `runs`: kForceDomains domains from kForceMinBlocks blocks on, else
+// one (all 0).
+void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::vector<std::uint8_t>& out);
+
+// The shares among `team` threads of a list whose interior entries end at `interior_end` (the
+// boundary entries after it; owners and indices, one per entry), its blocks' domains
+// `domain_of_block`: a team of one when the list has a single domain.
+void share_force_rows(std::size_t n, std::size_t interior_end, const std::vector<std::uint32_t>& indices,
+                      const std::vector<std::uint32_t>& owners, const std::vector<std::uint8_t>& domain_of_block,
+                      int team, ForceShares& out);
 
 class NeighborList {
  public:
@@ -137,13 +147,25 @@ class NeighborList {
   std::size_t displacement_checks() const { return checks_; }  // calls of displacement()
 
   std::size_t particle_count() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
-  std::span<const std::uint32_t> neighbors(std::size_t i) const {
-    return {indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]};
+  // Row i's entries: its interior part, then its boundary part (half lists of several domains;
+  // otherwise the second part is empty). Which part an entry is in says nothing of the pair.
+  std::array<std::span<const std::uint32_t>, 2> row_parts(std::size_t i) const {
+    return {std::span<const std::uint32_t>{indices_.data() + offsets_[i], indices_.data() + offsets_[i + 1]},
+            std::span<const std::uint32_t>{indices_.data() + boundary_offsets_[i], indices_.data() + boundary_offsets_[i + 1]}};
   }
+  std::size_t row_size(std::size_t i) const {
+    return (offsets_[i + 1] - offsets_[i]) + (boundary_offsets_[i + 1] - boundary_offsets_[i]);
+  }
+  // Row i's interior entries are [offsets()[i], offsets()[i + 1]), its boundary entries
+  // [boundary_offsets()[i], boundary_offsets()[i + 1]); boundary_offsets()[0] == offsets()[n].
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
+  const std::vector<std::uint32_t>& boundary_offsets() const { return boundary_offsets_; }
   const std::vector<std::uint32_t>& indices() const { return indices_; }
-  // The row of each entry: lets a kernel walk a block's entries as one flat loop.
+  // The row of each entry: lets a kernel walk the entries as one flat loop, in the force pass's
+  // order.
   const std::vector<std::uint32_t>& owners() const { return owners_; }
+  // The force pass's domains, one per block of kForceRows rows (ForceShares above).
+  const std::vector<std::uint8_t>& domain_of_block() const { return domain_of_block_; }
   // Half lists: the force pass's split for the team the last build saw (omp_get_max_threads(); a
   // team of one for full lists).
   const ForceShares& force_shares() const { return shares_; }
@@ -192,6 +214,16 @@ class NeighborList {
   std::size_t scan_share(int t, int team, const ParticleState& state, const PeriodicBox& box,
                          std::vector<std::uint32_t>& out, bool absolute);
 
+  // The build's split of each row into its two parts (half lists of several domains), from the
+  // rows' starts in offsets_: row i's interior entries among `row` (its entries); offsets_ and
+  // boundary_offsets_ from the rows' starts and their interior lengths (in boundary_offsets_[i +
+  // 1]) to the parts' starts; row i's entries from `row` into their parts of indices_ (returns
+  // its length); and owners_ over rows [begin, end).
+  std::uint32_t interior_count(std::size_t i, const std::uint32_t* row) const;
+  void split_offsets(std::size_t n);
+  std::size_t place_row(std::size_t i, const std::uint32_t* row);
+  void fill_owners(std::size_t begin, std::size_t end);
+
   double skin_;
   double margin_ = 0.0;  // m, bound on the float rounding of a separation plus a radius sum
   ListKind kind_;
@@ -200,6 +232,8 @@ class NeighborList {
   std::vector<std::vector<std::uint32_t>> thread_rows_;  // builds on several threads: each one's rows
   std::size_t packed_count_ = 0;                         // particles binned at the last build
   std::vector<std::uint32_t> offsets_;
+  std::vector<std::uint32_t> boundary_offsets_;
+  std::vector<std::uint8_t> domain_of_block_;
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint32_t> owners_;
   ForceShares shares_;

@@ -38,15 +38,16 @@ void walk_contacts(const System& system, const NeighborList& list, OnContact&& o
   const PairTable& pairs = system.pairs();
   const bool half = list.kind() == ListKind::half;
   for (std::size_t i = 0; i < s.size(); ++i)
-    for (std::uint32_t j : list.neighbors(i)) {
-      const Vec3 d = box.min_image(s.position[i] - s.position[j]);
-      const double r = norm(d);
-      const double overlap = s.radius[i] + s.radius[j] - r;
-      if (!(overlap > 0.0) || r == 0.0) continue;
-      const double k = pairs.k_n(s.species[i], s.species[j]);
-      on(i, j, d, r, overlap, k);
-      if (half) on(j, i, d * -1.0, r, overlap, k);
-    }
+    for (const auto part : list.row_parts(i))
+      for (std::uint32_t j : part) {
+        const Vec3 d = box.min_image(s.position[i] - s.position[j]);
+        const double r = norm(d);
+        const double overlap = s.radius[i] + s.radius[j] - r;
+        if (!(overlap > 0.0) || r == 0.0) continue;
+        const double k = pairs.k_n(s.species[i], s.species[j]);
+        on(i, j, d, r, overlap, k);
+        if (half) on(j, i, d * -1.0, r, overlap, k);
+      }
 }
 
 }  // namespace
@@ -139,17 +140,18 @@ ContactSummary summarize_contacts(const System& system) {
   while (!queue.empty()) {
     const std::uint32_t i = queue.back();
     queue.pop_back();
-    for (std::uint32_t j : list.neighbors(i)) {
-      if (removed[j]) continue;
-      // The same contact test as the degree count above (overlap > 0, r > 0), so that only
-      // counted contacts are taken away (a coincident pair, r = 0, is no contact).
-      const double r = norm(box.min_image(s.position[i] - s.position[j]));
-      if (!(s.radius[i] + s.radius[j] - r > 0.0) || r == 0.0) continue;
-      if (--degree[j] < 4) {
-        removed[j] = 1;
-        queue.push_back(j);
+    for (const auto part : list.row_parts(i))
+      for (std::uint32_t j : part) {
+        if (removed[j]) continue;
+        // The same contact test as the degree count above (overlap > 0, r > 0), so that only
+        // counted contacts are taken away (a coincident pair, r = 0, is no contact).
+        const double r = norm(box.min_image(s.position[i] - s.position[j]));
+        if (!(s.radius[i] + s.radius[j] - r > 0.0) || r == 0.0) continue;
+        if (--degree[j] < 4) {
+          removed[j] = 1;
+          queue.push_back(j);
+        }
       }
-    }
   }
   std::size_t backbone_contacts = 0;
   for (std::size_t i = 0; i < n; ++i)

@@ -1,7 +1,7 @@
 #pragma once
 // An unchecked frictionless step on the force shares' team in one parallel region: each thread
-// fills the others' halos, waits once, computes every force on its own particles (its rows' and
-// its foreign entries' terms), and then updates those particles at once. After the barrier no
+// fills the others' halos, sums its interior entries, waits once, adds the boundary entries
+// that name its particles, and then updates those particles at once. After the barrier no
 // thread reads another's positions (the halo holds them), so a thread's update need not wait for
 // the others' forces, and the step forks once instead of twice. The same kernels as the
 // separate passes (half_share, then integrate's shares split): the same bits.
@@ -40,8 +40,9 @@ StepSums forces_and_update_in_shares(StepContext& ctx, const Damping& damping, s
     if (omp_get_num_threads() == team) {
       const int t = omp_get_thread_num();
       detail::export_halo(s, shares, t);
+      detail::half_share(ctx, shares, t, [] {
 #pragma omp barrier
-      detail::half_share(ctx, shares, t);
+      });
       scratch[static_cast<std::size_t>(t)] = detail::integrate_share(s, ctx.box, damping, ctx.dt, shares, t);
     } else if (omp_get_thread_num() == 0) {
       whole_team = false;  // a smaller team came: the separate passes below

@@ -1,6 +1,7 @@
 // The frictionless force pass against its formula, written out here one entry at a time:
-//   every F starts at +0; for each entry k in list order (rows ascending), with s its scale,
-//   F_i += d s for its row i and, with a half list, F_j -= d s for its partner j,
+//   every F starts at +0; for each entry k in list order (a half list of several domains: its
+//   interior entries, rows ascending, then its boundary entries, rows ascending), with s its
+//   scale, F_i += d s for its row i and, with a half list, F_j -= d s for its partner j,
 // with d = minimum image of x_i - x_j, r = |d|, reach = r_i + r_j, s = k (reach - r) / r for
 // entries in contact and no term otherwise (r >= reach, or r = 0). The engine buffers the
 // contacts and evaluates two at a time where SSE2 is there, and on several threads each thread
@@ -57,18 +58,17 @@ std::vector<Vec3> reference_forces(const Packing& p, const NeighborList& list, s
   const ParticleState& s = p.state;
   std::vector<Vec3> f(s.size());
   contacts = 0;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    for (std::uint32_t k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k) {
-      const std::uint32_t j = list.indices()[k];
-      const Vec3 d = p.box.min_image(s.position[i] - s.position[j]);
-      const double r2 = dot(d, d), reach = s.radius[i] + s.radius[j];
-      if (!(r2 < reach * reach) || r2 == 0.0) continue;
-      ++contacts;
-      const double r = std::sqrt(r2);
-      const Vec3 term = d * (p.pairs.k_n(s.species[i], s.species[j]) * (reach - r) / r);
-      f[i] += term;
-      if (list.kind() == ListKind::half) f[j] -= term;
-    }
+  for (std::size_t k = 0; k < list.entries(); ++k) {
+    const std::uint32_t i = list.owners()[k], j = list.indices()[k];
+    const Vec3 d = p.box.min_image(s.position[i] - s.position[j]);
+    const double r2 = dot(d, d), reach = s.radius[i] + s.radius[j];
+    if (!(r2 < reach * reach) || r2 == 0.0) continue;
+    ++contacts;
+    const double r = std::sqrt(r2);
+    const Vec3 term = d * (p.pairs.k_n(s.species[i], s.species[j]) * (reach - r) / r);
+    f[i] += term;
+    if (list.kind() == ListKind::half) f[j] -= term;
+  }
   return f;
 }
 
@@ -127,9 +127,10 @@ TEST(ForceKernel, HalfListGivesTheFormulasBits) {
   EXPECT_GT(odd_blocks, 0u);
 }
 
-// On several threads each thread adds its own particles' terms, those of the entries of other
-// threads' rows merged in at their places: the same bits at every team size (5121 and 20000
-// particles are split; 2, 3 and 4 threads cut the species' runs at different places).
+// On several threads each thread adds its own particles' terms: its interior entries', then the
+// boundary entries that name them, those across to another thread evaluated by both: the same
+// bits at every team size (5121 and 20000 particles are split into domains; 2, 3 and 4 threads
+// take them in groups of different sizes).
 TEST(ForceKernel, HalfListGivesTheFormulasBitsOnEveryTeam) {
   const int saved = omp_get_max_threads();
   for (int threads : {1, 2, 3, 4})
@@ -137,14 +138,19 @@ TEST(ForceKernel, HalfListGivesTheFormulasBitsOnEveryTeam) {
       SCOPED_TRACE(::testing::Message() << threads << " threads, " << n << " particles");
       omp_set_num_threads(threads);
       expect_formula_bits(n, ListKind::half);
-      // The team ran: the list's shares are for this team, and other threads' rows hold
-      // partners of each thread's particles (the merge is exercised).
+      // The team ran: the list's shares are for this team, and every thread's boundary entries
+      // include some across to another thread (read from its halo).
       Packing p(n);
       NeighborList list(0.1, ListKind::half);
       list.build(p.state, p.box);
       const ForceShares& shares = list.force_shares();
       EXPECT_EQ(shares.team, threads);
-      for (int t = 0; t < shares.team && threads > 1; ++t) EXPECT_GT(shares.foreign[static_cast<std::size_t>(t)].size(), 0u);
+      EXPECT_GT(list.entries(), list.offsets()[n]);  // a boundary part
+      for (int t = 0; t < shares.team && threads > 1; ++t) {
+        const auto& b = shares.boundary[static_cast<std::size_t>(t)];
+        EXPECT_GT(std::count_if(b.begin(), b.end(), [&](const ForceShares::Boundary& e) { return shares.mine(e.i, t) != shares.mine(e.j, t); }), 0)
+            << "thread " << t;
+      }
     }
   omp_set_num_threads(saved);
 }

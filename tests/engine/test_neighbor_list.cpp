@@ -28,8 +28,14 @@ struct TrajectoryStats {
   std::size_t growths = 0;
 };
 
+std::vector<std::uint32_t> row_of(const NeighborList& list, std::uint32_t i) {
+  std::vector<std::uint32_t> row;
+  for (const auto part : list.row_parts(i)) row.insert(row.end(), part.begin(), part.end());
+  return row;
+}
+
 bool in_row(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
-  const auto row = list.neighbors(i);
+  const auto row = row_of(list, i);
   return std::find(row.begin(), row.end(), j) != row.end();
 }
 
@@ -39,19 +45,45 @@ bool listed(const NeighborList& list, std::uint32_t i, std::uint32_t j) {
   return in_row(list, i, j) != in_row(list, j, i);
 }
 
-// The force pass's shares: every particle belongs to one thread, whose stretches are ascending,
-// disjoint and cover every particle; foreign[t] is exactly the entries, ascending, whose partner
-// is t's and whose row is not; remote[t] is exactly the particles, ascending, of other threads that
-// t's force pass reads (the partners of its rows' entries and the rows of its foreign entries),
-// and the halo's plan reads and fills them (below).
+// The list's two parts and the force pass's shares. Interior entries (before offsets()[n]) join
+// two particles of one domain, boundary entries (after it) two domains, each part rows
+// ascending; a team takes whole domains (thread domain * team / kForceDomains), and every
+// particle belongs to one thread, whose stretches are ascending, disjoint and cover every
+// particle; boundary[t] is exactly the boundary entries, in order, that name one of t's
+// particles, each read where it is (itself when t's, else n + its slot); remote[t] is exactly
+// the particles, ascending, of other threads that those entries name, and the exporters fill
+// every slot of every halo exactly once, each with one of its own particles.
 void expect_shares_well_formed(const NeighborList& list) {
   const ForceShares& sh = list.force_shares();
   const std::size_t n = list.particle_count();
+  const auto& domain = list.domain_of_block();
+  const auto& offsets = list.offsets();
+  const auto& boundary_offsets = list.boundary_offsets();
+  ASSERT_EQ(domain.size(), (n + kForceRows - 1) / kForceRows);
+  ASSERT_EQ(boundary_offsets.size(), n + 1);
+  EXPECT_EQ(boundary_offsets[0], offsets[n]);
+  EXPECT_EQ(boundary_offsets[n], list.entries());
+  auto domain_of = [&](std::uint32_t p) { return domain[p / kForceRows]; };
+  std::size_t wrong_part = 0, wrong_row = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+      wrong_part += domain_of(list.indices()[k]) != domain_of(i);
+      wrong_row += list.owners()[k] != i;
+    }
+    for (std::uint32_t k = boundary_offsets[i]; k < boundary_offsets[i + 1]; ++k) {
+      wrong_part += domain_of(list.indices()[k]) == domain_of(i);
+      wrong_row += list.owners()[k] != i;
+    }
+  }
+  EXPECT_EQ(wrong_part, 0u) << "entries in the wrong part";
+  EXPECT_EQ(wrong_row, 0u) << "entries under the wrong row";
   ASSERT_GE(sh.team, 1);
   ASSERT_EQ(sh.rows.size(), static_cast<std::size_t>(sh.team));
-  ASSERT_EQ(sh.foreign.size(), static_cast<std::size_t>(sh.team));
   ASSERT_EQ(sh.remote.size(), static_cast<std::size_t>(sh.team));
-  ASSERT_EQ(sh.thread_of_block.size(), (n + kForceRows - 1) / kForceRows);
+  ASSERT_EQ(sh.boundary.size(), static_cast<std::size_t>(sh.team));
+  ASSERT_EQ(sh.thread_of_block.size(), domain.size());
+  for (std::size_t b = 0; b < domain.size(); ++b)
+    EXPECT_EQ(sh.thread_of_block[b], domain[b] * sh.team / kForceDomains) << "block " << b;
   std::vector<int> covered(n, 0);
   for (int t = 0; t < sh.team; ++t) {
     std::uint32_t last_end = 0;
@@ -64,57 +96,41 @@ void expect_shares_well_formed(const NeighborList& list) {
         EXPECT_TRUE(sh.mine(i, t)) << i;
       }
     }
-    std::vector<std::uint32_t> expected;
-    for (std::size_t k = 0; k < list.entries(); ++k)
-      if (sh.mine(list.indices()[k], t) && !sh.mine(list.owners()[k], t)) expected.push_back(static_cast<std::uint32_t>(k));
-    EXPECT_EQ(sh.foreign[static_cast<std::size_t>(t)], expected) << "thread " << t;
-    std::vector<std::uint32_t> read;
-    for (std::size_t k = 0; k < list.entries(); ++k) {
-      const std::uint32_t i = list.owners()[k], j = list.indices()[k];
-      if (sh.mine(i, t) && !sh.mine(j, t)) read.push_back(j);
-      if (sh.mine(j, t) && !sh.mine(i, t)) read.push_back(i);
-    }
-    std::sort(read.begin(), read.end());
-    read.erase(std::unique(read.begin(), read.end()), read.end());
-    EXPECT_EQ(sh.remote[static_cast<std::size_t>(t)], read) << "thread " << t;
-    if (sh.team > 1) {
-      EXPECT_FALSE(read.empty()) << "thread " << t << ": two threads' particles must meet somewhere";
-    }
   }
   EXPECT_EQ(std::count(covered.begin(), covered.end(), 1), static_cast<std::ptrdiff_t>(n));
   if (sh.team == 1) return;
-  // The halo: each of t's entries reads its partner where partner_place says (itself when t's,
-  // else n + its slot in remote[t]), each foreign entry its row at its slot (its row and partner copied beside it), and the exporters
-  // fill every slot of every halo exactly once, each with one of its own particles.
-  ASSERT_EQ(sh.partner_place.size(), static_cast<std::size_t>(sh.team));
-  ASSERT_EQ(sh.foreign_pairs.size(), static_cast<std::size_t>(sh.team));
   ASSERT_EQ(sh.exports.size(), static_cast<std::size_t>(sh.team));
   ASSERT_EQ(sh.halo.size(), static_cast<std::size_t>(sh.team));
   std::vector<std::vector<int>> filled(static_cast<std::size_t>(sh.team));
   for (int t = 0; t < sh.team; ++t) {
     const auto tu = static_cast<std::size_t>(t);
+    std::vector<std::uint32_t> read;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> expected;
+    for (std::size_t k = offsets[n]; k < list.entries(); ++k) {
+      const std::uint32_t i = list.owners()[k], j = list.indices()[k];
+      if (!sh.mine(i, t) && !sh.mine(j, t)) continue;
+      expected.emplace_back(i, j);
+      if (!sh.mine(i, t)) read.push_back(i);
+      if (!sh.mine(j, t)) read.push_back(j);
+    }
+    std::sort(read.begin(), read.end());
+    read.erase(std::unique(read.begin(), read.end()), read.end());
     const auto& remote = sh.remote[tu];
+    EXPECT_EQ(remote, read) << "thread " << t;
+    EXPECT_FALSE(read.empty()) << "thread " << t << ": two threads' particles must meet somewhere";
+    ASSERT_EQ(sh.boundary[tu].size(), expected.size()) << "thread " << t;
+    std::size_t wrong = 0;
+    auto right_place = [&](std::uint32_t p, std::uint32_t place) {
+      return sh.mine(p, t) ? place == p : place >= n && place - n < remote.size() && remote[place - n] == p;
+    };
+    for (std::size_t m = 0; m < expected.size(); ++m) {
+      const ForceShares::Boundary& e = sh.boundary[tu][m];
+      wrong += e.i != expected[m].first || e.j != expected[m].second || !right_place(e.i, e.place_i) ||
+               !right_place(e.j, e.place_j);
+    }
+    EXPECT_EQ(wrong, 0u) << "thread " << t << ": boundary entries out of order or read from the wrong place";
     EXPECT_EQ(sh.halo[tu].size(), remote.size());
     filled[tu].assign(remote.size(), 0);
-    std::size_t m = 0, wrong = 0;
-    for (const ForceShares::Rows& r : sh.rows[tu])
-      for (std::uint32_t k = list.offsets()[r.begin]; k < list.offsets()[r.end]; ++k, ++m) {
-        ASSERT_LT(m, sh.partner_place[tu].size());
-        const std::uint32_t j = list.indices()[k], place = sh.partner_place[tu][m];
-        const bool right = sh.mine(j, t) ? place == j : place >= n && place - n < remote.size() && remote[place - n] == j;
-        wrong += !right;
-      }
-    EXPECT_EQ(m, sh.partner_place[tu].size()) << "thread " << t;
-    EXPECT_EQ(wrong, 0u) << "thread " << t << ": partners read from the wrong place";
-    ASSERT_EQ(sh.foreign_pairs[tu].size(), sh.foreign[tu].size());
-    for (std::size_t f = 0; f < sh.foreign[tu].size(); ++f) {
-      const ForceShares::ForeignPair& e = sh.foreign_pairs[tu][f];
-      const std::uint32_t k = sh.foreign[tu][f];
-      EXPECT_EQ(e.row, list.owners()[k]) << "thread " << t << ", foreign entry " << f;
-      EXPECT_EQ(e.partner, list.indices()[k]) << "thread " << t << ", foreign entry " << f;
-      ASSERT_LT(e.slot, remote.size());
-      EXPECT_EQ(remote[e.slot], e.row) << "thread " << t << ", foreign entry " << f;
-    }
   }
   for (int u = 0; u < sh.team; ++u)
     for (const ForceShares::Export& e : sh.exports[static_cast<std::size_t>(u)]) {
@@ -135,8 +151,7 @@ void expect_shares_well_formed(const NeighborList& list) {
 void expect_well_formed(const NeighborList& list) {
   ASSERT_EQ(list.owners().size(), list.entries());
   for (std::uint32_t i = 0; i < list.particle_count(); ++i) {
-    for (std::uint32_t k = list.offsets()[i]; k < list.offsets()[i + 1]; ++k) EXPECT_EQ(list.owners()[k], i);
-    auto row = std::vector<std::uint32_t>(list.neighbors(i).begin(), list.neighbors(i).end());
+    auto row = row_of(list, i);
     std::sort(row.begin(), row.end());
     EXPECT_EQ(std::adjacent_find(row.begin(), row.end()), row.end()) << "duplicate in row " << i;
     for (std::uint32_t j : row) {
@@ -348,9 +363,10 @@ TEST_P(ListKinds, TwoParticlesHeadOnTripTheRuleJustBeforeTheyTouch) {
   }
 }
 
-TEST(NeighborList, ForceSharesOfTwoToFourThreadsNameEachThreadsForeignEntriesRemoteParticlesAndHalo) {
-  // The force pass's split for teams of 2 - 4 (expect_shares_well_formed: the stretches, the
-  // foreign entries and the remote particles each thread reads, against their definitions).
+TEST(NeighborList, ForceSharesOfTwoToFourThreadsNameEachThreadsBoundaryEntriesRemoteParticlesAndHalo) {
+  // The force pass's split for teams of 2 - 4 (expect_shares_well_formed: the list's parts, the
+  // stretches, the boundary entries and the remote particles each thread reads, against their
+  // definitions).
   const PeriodicBox box = PeriodicBox::cube(24.0);
   Random rng(8);
   const ParticleState st = test::random_scene(rng, box, {{0, 0.5, 3000}, {1, 0.25, 2000}}, 0.0, 0.0);
@@ -361,6 +377,34 @@ TEST(NeighborList, ForceSharesOfTwoToFourThreadsNameEachThreadsForeignEntriesRem
     list.build(st, box);
     EXPECT_EQ(list.force_shares().team, threads);
     expect_shares_well_formed(list);
+  }
+  omp_set_num_threads(saved_threads);
+}
+
+TEST(NeighborList, TheListsPartsAndDomainsDoNotDependOnTheTeam) {
+  // The order of each particle's force sum is the list's: its domains, parts and entries must be
+  // the same whatever team built it (1 - 4 threads), and a half list this size has both parts.
+  const PeriodicBox box = PeriodicBox::cube(24.0);
+  Random rng(9);
+  const ParticleState st = test::random_scene(rng, box, {{0, 0.5, 3000}, {1, 0.25, 2000}}, 0.0, 0.0);
+  const int saved_threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  NeighborList one(0.1, ListKind::half);
+  one.build(st, box);
+  EXPECT_GT(one.offsets()[st.size()], 0u);
+  EXPECT_GT(one.entries(), one.offsets()[st.size()]);
+  const auto& d = one.domain_of_block();
+  EXPECT_EQ(*std::max_element(d.begin(), d.end()), kForceDomains - 1);
+  for (int threads : {2, 3, 4}) {
+    SCOPED_TRACE(threads);
+    omp_set_num_threads(threads);
+    NeighborList list(0.1, ListKind::half);
+    list.build(st, box);
+    EXPECT_EQ(list.domain_of_block(), one.domain_of_block());
+    EXPECT_EQ(list.offsets(), one.offsets());
+    EXPECT_EQ(list.boundary_offsets(), one.boundary_offsets());
+    EXPECT_EQ(list.indices(), one.indices());
+    EXPECT_EQ(list.owners(), one.owners());
   }
   omp_set_num_threads(saved_threads);
 }
@@ -389,6 +433,7 @@ TEST_P(ListKinds, BuildInsideAnotherParallelRegionScansEveryRow) {
   for (const NeighborList* list : inner) {
     if (list->offsets().empty()) continue;  // the outer region came with one thread
     EXPECT_EQ(list->offsets(), outside.offsets());
+    EXPECT_EQ(list->boundary_offsets(), outside.boundary_offsets());
     EXPECT_EQ(list->indices(), outside.indices());
     expect_well_formed(*list);
   }

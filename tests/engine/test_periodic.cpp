@@ -89,7 +89,7 @@ TEST(Periodic, ContactAcrossEveryFaceEdgeAndCorner) {
                                   std::to_string(ez) + ")";
         EXPECT_LT(norm(f[0] + s.n * fn), tol) << where;  // a pushed back, along -n
         EXPECT_LT(norm(f[1] - s.n * fn), tol) << where;
-        ASSERT_EQ(sys.neighbors().neighbors(0).size(), 1u) << where;
+        ASSERT_EQ(sys.neighbors().row_size(0), 1u) << where;
 
         // Observables see the same single contact.
         System fresh(cfg, st);

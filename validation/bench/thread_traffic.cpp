@@ -68,7 +68,7 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   if (list.particle_count() != n) throw std::invalid_argument("thread_traffic: the list was not built for these particles");
   // The engine's own split of each pass (neighbor_list.hpp's ForceShares, parallel.hpp).
   vem::dem::ForceShares shares;
-  vem::dem::share_force_rows(list.offsets(), list.indices(), list.owners(), list.runs(), threads, shares);
+  vem::dem::share_force_rows(n, list.offsets()[n], list.indices(), list.owners(), list.domain_of_block(), threads, shares);
   const std::vector<int> update = block_threads(n, vem::dem::kReductionBlock, vem::dem::reduction_cost_before, list.runs(),
                                                 vem::dem::reduction_min_blocks(n), threads);
   auto fp = [&](std::size_t i) { return static_cast<int>(shares.thread_of_block[i / vem::dem::kForceRows]); };
@@ -115,21 +115,30 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
         else each_line(place - n32, [&](std::size_t l) { halo[tu].read(l, t); });
       };
       auto add_to = [&](std::uint32_t j) { each_line(j, [&](std::size_t l) { force.read(l, t); force.write(l, t); }); };
-      std::size_t m = 0;  // t's entries, in order: partner_place's index
-      for (const auto& r : shares.rows[tu])
+      for (const auto& r : shares.rows[tu])  // its interior entries name only its particles
         for (std::size_t i = r.begin; i < r.end; ++i) {
           each_line(i, [&](std::size_t l) { force.write(l, t); });
-          for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k, ++m) {
+          for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
             read_at(static_cast<std::uint32_t>(i));
-            const std::uint32_t place = team > 1 ? shares.partner_place[tu][m] : indices[k];
-            read_at(place);
-            if (place < n32) add_to(place);
+            read_at(indices[k]);
+            add_to(indices[k]);
           }
         }
-      for (std::size_t f = 0; f < shares.foreign[tu].size(); ++f) {
-        read_at(n32 + shares.foreign_pairs[tu][f].slot);
-        read_at(indices[shares.foreign[tu][f]]);
-        add_to(indices[shares.foreign[tu][f]]);
+      // The boundary entries that name one of its particles (all of them on one thread).
+      if (team > 1) {
+        for (const auto& e : shares.boundary[tu]) {
+          read_at(e.place_i);
+          read_at(e.place_j);
+          if (e.place_i < n32) add_to(e.place_i);
+          if (e.place_j < n32) add_to(e.place_j);
+        }
+      } else {
+        for (std::size_t k = offsets[n]; k < list.entries(); ++k) {
+          read_at(owners[k]);
+          read_at(indices[k]);
+          add_to(owners[k]);
+          add_to(indices[k]);
+        }
       }
     }
   }
@@ -138,7 +147,10 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
   out.particles = n;
   out.entries = list.entries();
   for (std::size_t k = 0; k < list.entries(); ++k) out.entries_across += fp(owners[k]) != up(indices[k]);
-  for (const auto& f : shares.foreign) out.entries_twice += f.size();
+  // A boundary entry across two threads is in both threads' lists.
+  for (const auto& bd : shares.boundary)
+    for (const auto& e : bd) out.entries_twice += fp(e.i) != fp(e.j);
+  out.entries_twice /= 2;
   out.position_lines = position.moves();
   out.force_lines = force.moves();
   for (const Lines& h : halo) out.halo_lines += h.moves();

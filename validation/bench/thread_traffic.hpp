@@ -8,10 +8,11 @@
 //   1024 on the others): reads F_i; writes x_i, v_i;
 //   forces (rows, blocks of 64):   first each thread copies its particles that others read into
 //                                  their halos (ForceShares::exports: reads its x, writes the
-//                                  reader's halo); then reads x_i and x_j of each entry of its rows
-//                                  and of each foreign entry (another thread's row, its partner),
-//                                  its own particles' from the positions and the others' from its
-//                                  halo; writes F of its own particles only.
+//                                  reader's halo); then reads x_i and x_j of each interior entry
+//                                  of its rows (its own particles) and of each boundary entry
+//                                  that names one of its particles, its own particles' from the
+//                                  positions and the others' from its halo; writes F of its own
+//                                  particles only.
 // A line moves between cores when a thread reads a line another thread wrote since this
 // thread last held it, or writes a line another thread holds. The model replays the passes in
 // this order (thread by thread within a pass) over two steps and counts the second step's moves;
@@ -30,7 +31,7 @@ struct ThreadTraffic {
   std::size_t entries = 0;
   // Entries whose row (pass 1) and partner (the update of x_j) are on different threads.
   std::size_t entries_across = 0;
-  // Entries that two threads evaluate (ForceShares' foreign entries).
+  // Entries that two threads evaluate (boundary entries across two threads' particles).
   std::size_t entries_twice = 0;
   // Lines moved in one step, by array.
   std::size_t position_lines = 0, force_lines = 0, halo_lines = 0;
