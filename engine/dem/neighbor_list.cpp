@@ -408,21 +408,14 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
       for (std::size_t r = 0; r < runs_.count; ++r) {
         const auto [begin, end] = share_of(runs_, r, t, team);
         for (std::size_t i = begin; i < end; ++i) pos += place_row(i, rows.data() + pos);
-        fill_owners(begin, end);
       }
     }
   }
   if (in_place) {
     resize_tight(owners_, indices_.size());
     if (split) {
-      // The rows were written in place, in one part: owners_ holds a copy of them while they are
-      // placed in their two parts, then its own values.
       force_domains(offsets_, runs_, domain_of_block_);
-      for (std::size_t i = 0; i < n; ++i) boundary_offsets_[i + 1] = interior_count(i, indices_.data() + offsets_[i]);
-      std::copy(indices_.begin(), indices_.end(), owners_.begin());
-      split_offsets(n);
-      std::size_t row_start = 0;  // in the copy, whose rows follow one another
-      for (std::size_t i = 0; i < n; ++i) row_start += place_row(i, owners_.data() + row_start);
+      place_rows_in_place(n);
     } else {
       std::fill(boundary_offsets_.begin(), boundary_offsets_.end(), offsets_[n]);
     }
@@ -459,20 +452,60 @@ void NeighborList::split_offsets(std::size_t n) {
 std::size_t NeighborList::place_row(std::size_t i, const std::uint32_t* row) {
   const std::uint8_t* domain = domain_of_block_.data();
   const std::uint8_t d = domain[i / kForceRows];
+  std::uint32_t* out = indices_.data();
+  std::uint32_t* own = owners_.data();
   std::uint32_t a = offsets_[i], b = boundary_offsets_[i];
   const std::size_t length = (offsets_[i + 1] - a) + (boundary_offsets_[i + 1] - b);
+  const auto row_id = static_cast<std::uint32_t>(i);
+  // No branch: which part an entry goes to is as unpredictable as the pairs are.
   for (std::size_t m = 0; m < length; ++m) {
     const std::uint32_t j = row[m];
-    std::uint32_t& at = domain[j / kForceRows] == d ? a : b;
-    indices_[at++] = j;
+    const std::uint32_t in = domain[j / kForceRows] == d;
+    const std::uint32_t at = in ? a : b;
+    out[at] = j;
+    own[at] = row_id;
+    a += in;
+    b += 1 - in;
   }
   return length;
 }
 
+void NeighborList::place_rows_in_place(std::size_t n) {
+  // One pass: each row's interior entries move down to the interior part as it grows (never past
+  // an entry not yet read), its boundary entries go, in order, to owners_ as a scratch copy;
+  // then the boundary part follows the interior one, and owners_ gets its own values.
+  const std::uint8_t* domain = domain_of_block_.data();
+  std::uint32_t* x = indices_.data();
+  std::uint32_t* scratch = owners_.data();
+  std::uint32_t a = 0, b = 0, start = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t end = offsets_[i + 1];
+    const std::uint8_t d = domain[i / kForceRows];
+    // No branch: which part an entry goes to is as unpredictable as the pairs are. Both stores
+    // are made; the one not counted is overwritten later.
+    for (std::uint32_t k = start; k < end; ++k) {
+      const std::uint32_t j = x[k];
+      const std::uint32_t in = domain[j / kForceRows] == d;
+      x[a] = j;
+      scratch[b] = j;
+      a += in;
+      b += 1 - in;
+    }
+    offsets_[i + 1] = a;
+    boundary_offsets_[i + 1] = b;
+    start = end;
+  }
+  boundary_offsets_[0] = a;
+  for (std::size_t i = 1; i <= n; ++i) boundary_offsets_[i] += a;
+  std::copy(scratch, scratch + b, x + a);
+}
+
 void NeighborList::fill_owners(std::size_t begin, std::size_t end) {
+  std::uint32_t* own = owners_.data();
   for (std::size_t i = begin; i < end; ++i) {
-    std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1], static_cast<std::uint32_t>(i));
-    std::fill(owners_.begin() + boundary_offsets_[i], owners_.begin() + boundary_offsets_[i + 1], static_cast<std::uint32_t>(i));
+    const auto row_id = static_cast<std::uint32_t>(i);
+    for (std::uint32_t k = offsets_[i]; k < offsets_[i + 1]; ++k) own[k] = row_id;
+    for (std::uint32_t k = boundary_offsets_[i]; k < boundary_offsets_[i + 1]; ++k) own[k] = row_id;
   }
 }
 

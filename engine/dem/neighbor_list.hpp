@@ -215,13 +215,15 @@ class NeighborList {
                          std::vector<std::uint32_t>& out, bool absolute);
 
   // The build's split of each row into its two parts (half lists of several domains), from the
-  // rows' starts in offsets_: row i's interior entries among `row` (its entries); offsets_ and
-  // boundary_offsets_ from the rows' starts and their interior lengths (in boundary_offsets_[i +
-  // 1]) to the parts' starts; row i's entries from `row` into their parts of indices_ (returns
-  // its length); and owners_ over rows [begin, end).
+  // rows' starts in offsets_. On several threads: row i's interior entries among `row` (its
+  // entries); offsets_ and boundary_offsets_ from the rows' starts and their interior lengths
+  // (in boundary_offsets_[i + 1]) to the parts' starts; row i's entries from `row` into their
+  // parts of indices_ and owners_ (returns its length). On one thread, the rows written in place
+  // in indices_ split where they are. fill_owners: owners_ over rows [begin, end).
   std::uint32_t interior_count(std::size_t i, const std::uint32_t* row) const;
   void split_offsets(std::size_t n);
   std::size_t place_row(std::size_t i, const std::uint32_t* row);
+  void place_rows_in_place(std::size_t n);
   void fill_owners(std::size_t begin, std::size_t end);
 
   double skin_;

@@ -566,9 +566,10 @@ TEST_P(ListKinds, ListsExactlyThePairsWithinTheCutOfTheFloatCopyAtItsEdge) {
 
 TEST(NeighborList, HoldsAtMostAnEighthMoreThanItsEntriesAfterTheListGrows) {
   // std::vector's growth doubles: a list that outgrew its capacity by a few entries would hold
-  // twice the memory it needs from then on. The list (offsets, entries and owners) and the grids
-  // hold their size plus at most an eighth, and no copy of the positions besides the grids'
-  // floats; the force shares of a team of one hold a thread per block.
+  // twice the memory it needs from then on. The list (both parts' offsets, entries and owners)
+  // and the grids hold their size plus at most an eighth, and no copy of the positions besides
+  // the grids' floats, nor of the entries (one thread splits its rows into their parts through
+  // the owners' array); the force shares of a team of one hold a thread per block.
   const PeriodicBox box = PeriodicBox::cube(16.0);
   Random rng(3);
   const ParticleState st = test::random_scene(rng, box, {{0, 0.5, 3000}, {1, 0.25, 2000}}, 0.0, 0.0);
@@ -585,7 +586,8 @@ TEST(NeighborList, HoldsAtMostAnEighthMoreThanItsEntriesAfterTheListGrows) {
   ASSERT_EQ(list.force_shares().team, 1);
   const std::size_t shares = list.force_shares().memory_bytes();
   EXPECT_LE(shares, n / 16 + 256);  // 2 bytes per block of 64 rows, and the vectors' own
-  const std::size_t exact = ((n + 1) + 2 * e) * sizeof(std::uint32_t) + 16 * n + shares;  // offsets, rows, packed copy
+  // both parts' offsets, entries and owners, the blocks' domains, the packed copy
+  const std::size_t exact = (2 * (n + 1) + 2 * e) * sizeof(std::uint32_t) + (n + kForceRows - 1) / kForceRows + 16 * n + shares;
   const std::size_t cells = 2 * n + 2;  // a grid has at most about one cell per member
   EXPECT_GE(list.memory_bytes(), exact);
   EXPECT_LE(list.memory_bytes(), exact + (2 * e / 8 + 2) * sizeof(std::uint32_t) + cells * sizeof(std::uint32_t));
