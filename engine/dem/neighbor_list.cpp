@@ -418,8 +418,8 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
       place_rows_in_place(n);
     } else {
       std::fill(boundary_offsets_.begin(), boundary_offsets_.end(), offsets_[n]);
+      fill_owners(0, n);
     }
-    fill_owners(0, n);
   }
   share_force_rows(n, offsets_[n], indices_, owners_, domain_of_block_, kind_ == ListKind::half ? team_size_now() : 1,
                    shares_);
@@ -472,22 +472,28 @@ std::size_t NeighborList::place_row(std::size_t i, const std::uint32_t* row) {
 
 void NeighborList::place_rows_in_place(std::size_t n) {
   // One pass: each row's interior entries move down to the interior part as it grows (never past
-  // an entry not yet read), its boundary entries go, in order, to owners_ as a scratch copy;
-  // then the boundary part follows the interior one, and owners_ gets its own values.
+  // an entry not yet read), with their owners; its boundary entries go, in order, to the end of
+  // owners_ (entry m of the boundary part at owners_[e - 1 - m]), which the interior part's owners
+  // never reach: they end at a, and a + (boundary entries so far) is the entries read so far.
+  // Then the boundary part follows the interior one, and gets its owners.
   const std::uint8_t* domain = domain_of_block_.data();
   std::uint32_t* x = indices_.data();
-  std::uint32_t* scratch = owners_.data();
-  std::uint32_t a = 0, b = 0, start = 0;
+  std::uint32_t* own = owners_.data();
+  const auto e = static_cast<std::uint32_t>(indices_.size());
+  std::uint32_t a = 0, b = 0, start = 0, last_row = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t end = offsets_[i + 1];
     const std::uint8_t d = domain[i / kForceRows];
-    // No branch: which part an entry goes to is as unpredictable as the pairs are. Both stores
-    // are made; the one not counted is overwritten later.
+    const auto row_id = static_cast<std::uint32_t>(i);
+    if (end > start) last_row = row_id;
+    // No branch: which part an entry goes to is as unpredictable as the pairs are. Every store
+    // is made, the owner's before the boundary copy's; one not counted is overwritten later.
     for (std::uint32_t k = start; k < end; ++k) {
       const std::uint32_t j = x[k];
       const std::uint32_t in = domain[j / kForceRows] == d;
       x[a] = j;
-      scratch[b] = j;
+      own[a] = row_id;
+      own[e - 1 - b] = j;
       a += in;
       b += 1 - in;
     }
@@ -495,9 +501,14 @@ void NeighborList::place_rows_in_place(std::size_t n) {
     boundary_offsets_[i + 1] = b;
     start = end;
   }
+  // The last entry's two stores meet (a + b = e - 1 there): an interior one lost its owner, the
+  // last row's.
+  if (offsets_[last_row] < offsets_[last_row + 1]) own[a - 1] = last_row;
   boundary_offsets_[0] = a;
   for (std::size_t i = 1; i <= n; ++i) boundary_offsets_[i] += a;
-  std::copy(scratch, scratch + b, x + a);
+  std::reverse_copy(own + a, own + e, x + a);
+  for (std::size_t i = 0; i < n; ++i)
+    std::fill(own + boundary_offsets_[i], own + boundary_offsets_[i + 1], static_cast<std::uint32_t>(i));
 }
 
 void NeighborList::fill_owners(std::size_t begin, std::size_t end) {
