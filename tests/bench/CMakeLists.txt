@@ -8,7 +8,7 @@ gtest_discover_tests(bench_tests DISCOVERY_TIMEOUT 60)
 
 # The core round trip measures the machine: two threads that must both run at once. Beside
 # another test on a core (ctest -j) they take turns and a trip takes milliseconds, so it runs
-# alone.
-add_executable(bench_timing_tests test_core_round_trip.cpp)
+# alone; so do the two copies stepped at once.
+add_executable(bench_timing_tests test_core_round_trip.cpp test_two_copies.cpp)
 target_link_libraries(bench_timing_tests PRIVATE vem_bench GTest::gtest_main)
 gtest_discover_tests(bench_timing_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)

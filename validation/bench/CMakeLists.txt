@@ -5,6 +5,7 @@ add_library(vem_bench STATIC
   core_round_trip.cpp
   phase_times.cpp
   thread_traffic.cpp
+  two_copies.cpp
 )
 target_include_directories(vem_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)

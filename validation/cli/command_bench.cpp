@@ -20,6 +20,7 @@
 #include "core_round_trip.hpp"
 #include "phase_times.hpp"
 #include "thread_traffic.hpp"
+#include "two_copies.hpp"
 #include "deck.hpp"
 #include "deterministic.hpp"
 #include "runner.hpp"
@@ -362,13 +363,45 @@ int run(const BenchArgs& a, const std::string& command_line) {
        << phases.str();
   if (!split.str().empty())
     md << "\nThe force pass's split among the threads, in work: its shares run one after another by one thread "
-          "(compute_forces_shares_in_turn: the foreign entries evaluated by both threads, every partner's place "
-          "asked), against the one-thread pass; the team's pass against it; and the most the split allows on that "
-          "team (threads x the one-thread pass / the shares in turn: its shares in perfect parallel), ns per particle, "
-          "the fastest of 20 calls:\n\n"
+          "(compute_forces_shares_in_turn: the boundary entries across two threads evaluated by both, each read where "
+          "its entry says), against the one-thread pass; the team's pass against it; and the most the split allows on "
+          "that team (threads x the one-thread pass / the shares in turn: its shares in perfect parallel), ns per "
+          "particle, the fastest of 20 calls:\n\n"
        << "| state | damping | threads | forces, one thread | the shares in turn, one thread | extra work | forces on "
           "the team | the team's gain | the most the split allows |\n|---|---|---|---|---|---|---|---|---|\n"
        << split.str();
+  // What the machine gives two threads that share nothing (two_copies.hpp), beside what the
+  // engine's two threads gave in the timed runs above.
+  std::ostringstream two_copies;
+  if (std::find(a.threads.begin(), a.threads.end(), 2) != a.threads.end()) {
+    const int saved = omp_get_max_threads();
+    for (const auto& [name, st] : states) {
+      const vem::bench::TwoCopies c =
+          vem::bench::time_two_copies(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), st, kWarmUp, a.steps, 3);
+      omp_set_num_threads(saved);
+      auto rate_of = [&](int threads) {
+        const auto s = std::find_if(samples.begin(), samples.end(), [&](const Sample& o) {
+          return o.code == "engine" && o.state == name && o.damping == "viscous" && o.threads == threads;
+        });
+        return s == samples.end() ? 0.0 : median(s->rate);
+      };
+      const double one = rate_of(1), two = rate_of(2);
+      char gain[32] = "-";
+      if (one > 0.0 && two > 0.0) std::snprintf(gain, sizeof gain, "%.2fx", two / one);
+      std::snprintf(line, sizeof line, "| %s | viscous | %.2f | %.2f | %.2fx | %s | %s |\n", name.c_str(), c.alone_ns,
+                    c.together_ns, c.ceiling(), gain, c.same_end ? "yes" : "NO");
+      two_copies << line;
+    }
+  }
+  if (!two_copies.str().empty())
+    md << "\nWhat this machine gives two threads that share nothing (validation/bench/two_copies.hpp): two independent "
+          "copies of the state step the timed steps at once, each on its own thread, against each alone (ns per "
+          "particle-step, the fastest of 3, each run from the prepared state after the warm-up); the machine's ceiling "
+          "for any split of one system (2 x alone / the slower at once) beside the engine's own two threads (the "
+          "medians above):\n\n"
+       << "| state | damping | one copy alone | two at once, the slower | the machine's ceiling | the engine's two threads "
+          "| every run the same end |\n|---|---|---|---|---|---|---|\n"
+       << two_copies.str();
   // The cache lines a step on several threads hands between the cores, on the model of
   // thread_traffic.hpp, for each state as the timed runs list it (after one step).
   std::ostringstream traffic;
