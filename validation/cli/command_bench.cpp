@@ -36,6 +36,7 @@ struct BenchArgs {
   std::int64_t structural = 8000, voids = 4000;
   std::uint64_t steps = 2000;
   int reps = 3;
+  int copies = 3;  // runs of the two independent copies kept at their fastest; 0: none
   std::string out = "results/bench";
   std::vector<int> threads = {1, 2};
   std::vector<int> ranks = {1, 2};
@@ -373,11 +374,12 @@ int run(const BenchArgs& a, const std::string& command_line) {
   // What the machine gives two threads that share nothing (two_copies.hpp), beside what the
   // engine's two threads gave in the timed runs above.
   std::ostringstream two_copies;
-  if (std::find(a.threads.begin(), a.threads.end(), 2) != a.threads.end()) {
+  if (a.copies > 0 && std::find(a.threads.begin(), a.threads.end(), 2) != a.threads.end()) {
     const int saved = omp_get_max_threads();
     for (const auto& [name, st] : states) {
       const vem::bench::TwoCopies c =
-          vem::bench::time_two_copies(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), st, kWarmUp, a.steps, 3);
+          vem::bench::time_two_copies(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), st, kWarmUp, a.steps,
+                                      a.copies);
       omp_set_num_threads(saved);
       auto rate_of = [&](int threads) {
         const auto s = std::find_if(samples.begin(), samples.end(), [&](const Sample& o) {
@@ -396,9 +398,10 @@ int run(const BenchArgs& a, const std::string& command_line) {
   if (!two_copies.str().empty())
     md << "\nWhat this machine gives two threads that share nothing (validation/bench/two_copies.hpp): two independent "
           "copies of the state step the timed steps at once, each on its own thread, against each alone (ns per "
-          "particle-step, the fastest of 3, each run from the prepared state after the warm-up); the machine's ceiling "
-          "for any split of one system (2 x alone / the slower at once) beside the engine's own two threads (the "
-          "medians above):\n\n"
+          "particle-step, the fastest of "
+       << a.copies
+       << ", each run from the prepared state after the warm-up); the machine's ceiling for any split of one system "
+          "(2 x alone / the slower at once) beside the engine's own two threads (the medians above):\n\n"
        << "| state | damping | one copy alone | two at once, the slower | the machine's ceiling | the engine's two threads "
           "| every run the same end |\n|---|---|---|---|---|---|---|\n"
        << two_copies.str();
@@ -444,6 +447,11 @@ Command register_bench(CLI::App& app, const std::string& command_line) {
   args->voids_opt = sub->add_option("--voids", args->voids, "N_V")->capture_default_str();
   sub->add_option("--steps", args->steps, "Timed steps per repetition")->capture_default_str();
   sub->add_option("--reps", args->reps, "Repetitions")->capture_default_str();
+  sub->add_option("--copies", args->copies,
+                  "Runs of two independent copies stepped at once, one a thread (the machine's own two-thread "
+                  "ceiling; with 2 among --threads); 0: none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
   sub->add_option("--threads", args->threads, "Thread counts to time")->delimiter(',');
   args->skin_opt = sub->add_option("--skin", args->skin, "Verlet skin in r_S (default: the scene default)");
