@@ -388,26 +388,44 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
         for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
         if (split) force_domains(offsets_, runs_, domain_of_block_);
       }
-      // Each row's interior length, in boundary_offsets_[i + 1] until split_offsets.
-      std::size_t pos = 0;
-      for (std::size_t r = 0; r < runs_.count; ++r) {
-        const auto [begin, end] = share_of(runs_, r, t, team);
-        for (std::size_t i = begin; i < end; ++i) {
-          boundary_offsets_[i + 1] = interior_count(i, rows.data() + pos);
-          pos += offsets_[i + 1] - offsets_[i];
+      if (split) {
+        // Each row's interior length, in boundary_offsets_[i + 1] until split_offsets.
+        std::size_t pos = 0;
+        for (std::size_t r = 0; r < runs_.count; ++r) {
+          const auto [begin, end] = share_of(runs_, r, t, team);
+          for (std::size_t i = begin; i < end; ++i) {
+            boundary_offsets_[i + 1] = interior_count(i, rows.data() + pos);
+            pos += offsets_[i + 1] - offsets_[i];
+          }
         }
-      }
 #pragma omp barrier
 #pragma omp single
-      {
-        split_offsets(n);
-        resize_tight(indices_, boundary_offsets_[n]);
-        resize_tight(owners_, boundary_offsets_[n]);
-      }
-      pos = 0;
-      for (std::size_t r = 0; r < runs_.count; ++r) {
-        const auto [begin, end] = share_of(runs_, r, t, team);
-        for (std::size_t i = begin; i < end; ++i) pos += place_row(i, rows.data() + pos);
+        {
+          split_offsets(n);
+          resize_tight(indices_, boundary_offsets_[n]);
+          resize_tight(owners_, boundary_offsets_[n]);
+        }
+        pos = 0;
+        for (std::size_t r = 0; r < runs_.count; ++r) {
+          const auto [begin, end] = share_of(runs_, r, t, team);
+          for (std::size_t i = begin; i < end; ++i) pos += place_row(i, rows.data() + pos);
+        }
+      } else {
+#pragma omp single
+        {
+          resize_tight(indices_, offsets_[n]);
+          resize_tight(owners_, offsets_[n]);
+          std::fill(boundary_offsets_.begin(), boundary_offsets_.end(), offsets_[n]);
+        }
+        std::size_t pos = 0;
+        for (std::size_t r = 0; r < runs_.count; ++r) {
+          const auto [begin, end] = share_of(runs_, r, t, team);
+          const std::size_t count = offsets_[end] - offsets_[begin];
+          std::copy(rows.begin() + static_cast<std::ptrdiff_t>(pos),
+                    rows.begin() + static_cast<std::ptrdiff_t>(pos + count), indices_.begin() + offsets_[begin]);
+          pos += count;
+          fill_owners(begin, end);
+        }
       }
     }
   }
