@@ -56,8 +56,8 @@ TEST(ThreadTraffic, TwoThreadsTradeTheBoundaryPlanes) {
   EXPECT_EQ(two.position_lines, 0u);
   EXPECT_EQ(two.halo_lines, 2u * 2u * 192u);
   EXPECT_EQ(two.lines(), 2u * 4u * 96u);
-  // The pairs across are evaluated by both threads: one as its row's entry, one as a foreign
-  // entry of its partner's.
+  // The pairs across are evaluated by both threads: each a boundary entry that names one
+  // particle of each.
   EXPECT_EQ(two.entries_twice, 2u * 256u);
 }
 
