@@ -25,10 +25,25 @@ inline bool shares_step_applies(const StepContext& ctx) {
          ctx.neighbors.force_shares().split_now(ctx.state.size());
 }
 
+// The moments of the step at which each thread calls `marks(thread, mark)`: a caller that times
+// the step's parts (vem bench) passes a clock; the default marks nothing and compiles away.
+enum class StepMark {
+  entered,   // the region has started on this thread
+  exported,  // its halo copies are written
+  interior,  // its interior entries are summed (it is about to wait for the others' copies)
+  released,  // the wait is over
+  boundary,  // its boundary entries are summed
+  updated,   // its particles are updated
+};
+struct NoStepMarks {
+  void operator()(int, StepMark) const {}
+};
+
 // compute_forces then integrate<false>, for a context where shares_step_applies; the largest
 // speed is the shares' maximum (a maximum: the same in any split).
-template <class Damping>
-StepSums forces_and_update_in_shares(StepContext& ctx, const Damping& damping, std::vector<StepSums>& scratch) {
+template <class Damping, class Marks = NoStepMarks>
+StepSums forces_and_update_in_shares(StepContext& ctx, const Damping& damping, std::vector<StepSums>& scratch,
+                                     const Marks& marks = Marks{}) {
   ForceShares& shares = ctx.neighbors.force_shares();
   ParticleState& s = ctx.state;
   const int team = shares.team;
@@ -39,11 +54,17 @@ StepSums forces_and_update_in_shares(StepContext& ctx, const Damping& damping, s
 #ifdef _OPENMP
     if (omp_get_num_threads() == team) {
       const int t = omp_get_thread_num();
+      marks(t, StepMark::entered);
       detail::export_halo(s, shares, t);
-      detail::half_share(ctx, shares, t, [] {
+      marks(t, StepMark::exported);
+      detail::half_share(ctx, shares, t, [&marks, t] {
+        marks(t, StepMark::interior);
 #pragma omp barrier
+        marks(t, StepMark::released);
       });
+      marks(t, StepMark::boundary);
       scratch[static_cast<std::size_t>(t)] = detail::integrate_share(s, ctx.box, damping, ctx.dt, shares, t);
+      marks(t, StepMark::updated);
     } else if (omp_get_thread_num() == 0) {
       whole_team = false;  // a smaller team came: the separate passes below
     }

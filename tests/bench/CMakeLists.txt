@@ -1,6 +1,6 @@
 # Tests of validation/bench: the states the benchmarks time, and the traffic model.
 add_executable(bench_tests test_tile_state.cpp test_thread_traffic.cpp test_phase_times.cpp test_state_file.cpp
-                           test_bench_table.cpp)
+                           test_bench_table.cpp test_step_parts.cpp)
 target_link_libraries(bench_tests PRIVATE vem_bench GTest::gtest_main)
 target_compile_definitions(bench_tests PRIVATE VEM_BINARY="$<TARGET_FILE:vem>")
 add_dependencies(bench_tests vem)

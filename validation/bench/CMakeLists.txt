@@ -6,6 +6,7 @@ add_library(vem_bench STATIC
   phase_times.cpp
   thread_traffic.cpp
   two_copies.cpp
+  step_parts.cpp
 )
 target_include_directories(vem_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(Threads REQUIRED)

@@ -19,6 +19,7 @@
 #include "state_file.hpp"
 #include "core_round_trip.hpp"
 #include "phase_times.hpp"
+#include "step_parts.hpp"
 #include "thread_traffic.hpp"
 #include "two_copies.hpp"
 #include "deck.hpp"
@@ -371,6 +372,29 @@ int run(const BenchArgs& a, const std::string& command_line) {
        << "| state | damping | threads | forces, one thread | the shares in turn, one thread | extra work | forces on "
           "the team | the team's gain | the most the split allows |\n|---|---|---|---|---|---|---|---|---|\n"
        << split.str();
+  // The team's step part by part where it runs (step_parts.hpp), thread by thread.
+  std::vector<std::pair<std::string, vem::bench::StepParts>> parts;
+  for (int threads : a.threads) {
+    if (threads < 2) continue;
+    const int saved = omp_get_max_threads();
+    for (const auto& [name, st] : states) {
+      omp_set_num_threads(threads);
+      vem::dem::System sys(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), st);
+      sys.advance(kWarmUp);
+      if (!sys.neighbors().force_shares().split_now(sys.state().size())) continue;  // one share: nothing to part
+      parts.emplace_back(name, vem::bench::time_step_parts(sys, a.steps, 3));
+    }
+    omp_set_num_threads(saved);
+  }
+  if (!parts.empty())
+    md << "\nThe team's unchecked step part by part where it runs (validation/bench/step_parts.hpp): each thread's "
+          "moments inside the step (viscous damping, ns per particle-step over the "
+       << a.steps
+       << " steps after the warm-up, the list rebuilt by the stepper's rule between steps and not timed), against the "
+          "one-thread step (forces, then the update) over the same steps from the same state; the faster of 3 runs of "
+          "each. A thread's parts add up to the team's step; its share per thread is the one-thread step over the "
+          "team, what a split with no cost would give:\n\n"
+       << vem::bench::step_parts_table(parts);
   // What the machine gives two threads that share nothing (two_copies.hpp), beside what the
   // engine's two threads gave in the timed runs above.
   std::ostringstream two_copies;
