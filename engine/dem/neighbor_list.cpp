@@ -97,27 +97,7 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
     g.start.assign(static_cast<std::size_t>(g.n[0]) * g.n[1] * g.n[2] + 1, 0);
     g.packed.resize(g.count + 3);  // the scan reads four entries at a time
   }
-  // Counting sort by cell; indices ascend within a cell because i ascends. The cell is found
-  // twice (count, then place) rather than kept: scratch for it would be 4 bytes per particle.
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    Grid& g = grids_[state.species[i]];
-    ++g.start[static_cast<std::size_t>(g.cell_of(state.position[i])) + 1];
-  }
-  for (auto& g : grids_)
-    for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    Grid& g = grids_[state.species[i]];
-    // start[c] is the next free slot of cell c during the fill, and start[c + 1] after it.
-    const std::uint32_t slot = g.start[static_cast<std::size_t>(g.cell_of(state.position[i]))]++;
-    const Vec3& x = state.position[i];
-    g.packed[slot] = {static_cast<float>(x.x), static_cast<float>(x.y), static_cast<float>(x.z),
-                      static_cast<std::uint32_t>(i)};
-  }
-  for (auto& g : grids_) {
-    if (g.count == 0) continue;
-    for (std::size_t c = g.start.size() - 1; c > 0; --c) g.start[c] = g.start[c - 1];
-    g.start[0] = 0;
-  }
+  sort_into_cells(state, state.size() >= static_cast<std::size_t>(kParallelMin) ? thread_count() : 1);
   packed_count_ = state.size();
   // Each pair of grids' stencil (w cells each way, or the whole row where that wraps onto
   // itself) and cut: R_a and R_b as floats (the rounding margin_ covers), plus the skin.
@@ -144,6 +124,112 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
       st.cut2_float = std::nextafter(static_cast<float>(wide * wide), std::numeric_limits<float>::infinity());
       st.use_float = l_max < 1e18 && cut > 1e-17 && cut < 28 * l_max && state.size() < 0x7fffffffu;
     }
+}
+
+// Counting sort by cell; indices ascend within a cell because i ascends. The cell is found twice
+// (count, then place) rather than kept: scratch for it would be 4 bytes per particle.
+void NeighborList::sort_into_cells(const ParticleState& state, int threads) {
+  const std::size_t n = state.size();
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < n; ++i) {
+      Grid& g = grids_[state.species[i]];
+      ++g.start[static_cast<std::size_t>(g.cell_of(state.position[i])) + 1];
+    }
+    for (auto& g : grids_)
+      for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
+    for (std::size_t i = 0; i < n; ++i) {
+      Grid& g = grids_[state.species[i]];
+      // start[c] is the next free slot of cell c during the fill, and start[c + 1] after it.
+      const std::uint32_t slot = g.start[static_cast<std::size_t>(g.cell_of(state.position[i]))]++;
+      g.packed[slot] = packed_entry(state.position[i], i);
+    }
+    for (auto& g : grids_) {
+      if (g.count == 0) continue;
+      for (std::size_t c = g.start.size() - 1; c > 0; --c) g.start[c] = g.start[c - 1];
+      g.start[0] = 0;
+    }
+    return;
+  }
+  // On a team (a serial sort was a tenth of a two-thread build, and more of a larger team's),
+  // each thread counts one contiguous stretch of indices into counts of its own (every grid's
+  // cells, grid after grid), the counts become each thread's first slot in each cell (cell by
+  // cell, the threads in order), and each thread places its stretch from there. A cell takes the
+  // threads' members in thread order, each thread's ascending: the one-thread sort's arrays.
+  std::vector<std::size_t> first_cell(grids_.size() + 1, 0);
+  for (std::size_t k = 0; k < grids_.size(); ++k) first_cell[k + 1] = first_cell[k] + grids_[k].start.size() - 1;
+  const std::size_t cells = first_cell.back();
+  // Scratch for this sort alone (4 bytes a cell a thread, about as many cells as particles): a
+  // list kept between builds holds none of it.
+  std::vector<std::vector<std::uint32_t>> cell_counts(static_cast<std::size_t>(threads));
+  std::vector<std::uint32_t> share_slots(grids_.size() * static_cast<std::size_t>(threads));  // each share's first slot
+#pragma omp parallel num_threads(threads)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num();
+    const int team = omp_get_num_threads();  // fewer than asked inside another region
+#else
+    const int t = 0;
+    const int team = 1;
+#endif
+    std::vector<std::uint32_t>& mine = cell_counts[static_cast<std::size_t>(t)];
+    mine.assign(cells, 0);
+    const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
+    const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team);
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::uint8_t k = state.species[i];
+      ++mine[first_cell[k] + static_cast<std::size_t>(grids_[k].cell_of(state.position[i]))];
+    }
+#pragma omp barrier
+    // The counts become slots in two passes over each thread's share of every grid's cells: the
+    // share's members, then (once each share's first slot is known) each cell's.
+    const auto share = [&](std::size_t k) {
+      const std::size_t g_cells = grids_[k].start.size() - 1;
+      return std::pair{g_cells * static_cast<std::size_t>(t) / static_cast<std::size_t>(team),
+                       g_cells * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team)};
+    };
+    for (std::size_t k = 0; k < grids_.size(); ++k) {
+      const auto [c_begin, c_end] = share(k);
+      std::uint32_t members = 0;
+      for (int u = 0; u < team; ++u) {
+        const std::uint32_t* count = cell_counts[static_cast<std::size_t>(u)].data() + first_cell[k];
+        for (std::size_t c = c_begin; c < c_end; ++c) members += count[c];
+      }
+      share_slots[k * static_cast<std::size_t>(team) + static_cast<std::size_t>(t)] = members;
+    }
+#pragma omp barrier
+#pragma omp single
+    for (std::size_t k = 0; k < grids_.size(); ++k) {
+      std::uint32_t slot = 0;
+      for (int u = 0; u < team; ++u) {
+        std::uint32_t& first = share_slots[k * static_cast<std::size_t>(team) + static_cast<std::size_t>(u)];
+        const std::uint32_t members = first;
+        first = slot;
+        slot += members;
+      }
+      grids_[k].start.back() = slot;
+    }
+    for (std::size_t k = 0; k < grids_.size(); ++k) {
+      const auto [c_begin, c_end] = share(k);
+      std::uint32_t slot = share_slots[k * static_cast<std::size_t>(team) + static_cast<std::size_t>(t)];
+      std::uint32_t* start = grids_[k].start.data();
+      for (std::size_t c = c_begin; c < c_end; ++c) {
+        start[c] = slot;
+        for (int u = 0; u < team; ++u) {
+          std::uint32_t& count = cell_counts[static_cast<std::size_t>(u)][first_cell[k] + c];
+          const std::uint32_t members = count;
+          count = slot;
+          slot += members;
+        }
+      }
+    }
+#pragma omp barrier
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::uint8_t k = state.species[i];
+      Grid& g = grids_[k];
+      const std::uint32_t slot = mine[first_cell[k] + static_cast<std::size_t>(g.cell_of(state.position[i]))]++;
+      g.packed[slot] = packed_entry(state.position[i], i);
+    }
+  }
 }
 
 // Which pairs row i keeps from grid b (species of i: a):

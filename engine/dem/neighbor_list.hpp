@@ -206,6 +206,11 @@ class NeighborList {
   };
 
   void bin(const ParticleState& state, const PeriodicBox& box);
+  // bin's counting sort of the particles into the grids' cells (start, packed), on `threads`.
+  void sort_into_cells(const ParticleState& state, int threads);
+  static Grid::Entry packed_entry(const Vec3& x, std::size_t i) {
+    return {static_cast<float>(x.x), static_cast<float>(x.y), static_cast<float>(x.z), static_cast<std::uint32_t>(i)};
+  }
   // Appends row i to out at pos (growing out as needed); returns the new end.
   std::size_t scan_row(std::size_t i, const ParticleState& state, const PeriodicBox& box,
                        std::vector<std::uint32_t>& out, std::size_t pos) const;
