@@ -79,8 +79,11 @@ TEST_F(StepPartsTest, TheTableHasARowPerThread) {
   omp_set_num_threads(2);
   const vem::dem::System sys = lattice(17);
   const std::string t = step_parts_table({{"a state", time_step_parts(sys, 5, 1)}});
-  EXPECT_NE(t.find("| a state | 1 of 2 |"), std::string::npos) << t;
-  EXPECT_NE(t.find("| a state | 2 of 2 |"), std::string::npos) << t;
+  EXPECT_NE(t.find(" | 1 of 2 | "), std::string::npos) << t;
+  EXPECT_NE(t.find(" | 2 of 2 | "), std::string::npos) << t;
+  std::size_t rows = 0;
+  for (std::size_t at = t.find("\n| a state | "); at != std::string::npos; at = t.find("\n| a state | ", at + 1)) ++rows;
+  EXPECT_EQ(rows, 2u) << t;
   EXPECT_EQ(step_parts_table({}), "");
 }
 

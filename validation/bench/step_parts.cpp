@@ -14,6 +14,8 @@
 #include "dem/shares_step.hpp"
 #include "dem/subnormals.hpp"
 
+#include "core_round_trip.hpp"
+
 namespace vem::bench {
 
 namespace {
@@ -139,6 +141,7 @@ StepParts time_step_parts(const vem::dem::System& sys, std::uint64_t steps, int 
     throw std::invalid_argument("time_step_parts: damping must be none, local or viscous");
   const int team = omp_get_max_threads();
   if (team < 2) throw std::invalid_argument("time_step_parts: needs a team of at least two threads");
+  const double trip = cache_line_round_trip_ns();
   // As System::advance steps (subnormals.hpp): on the calling thread and the team's.
   const FlushSubnormals flush(true);
   return with_damping_policy<StepParts>(sys.config().damping, [&](const auto& damping) {
@@ -160,6 +163,7 @@ StepParts time_step_parts(const vem::dem::System& sys, std::uint64_t steps, int 
       }
     }
     best.same_end = same;
+    best.round_trip_ns = trip;
     return best;
   });
 }
@@ -171,18 +175,18 @@ std::string step_parts_table(const std::vector<std::pair<std::string, StepParts>
     for (std::size_t t = 0; t < p.shares.size(); ++t) {
       const StepParts::Share& s = p.shares[t];
       std::snprintf(line, sizeof line,
-                    "| %s | %zu of %zu | %zu | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | "
+                    "| %s | %.0f | %zu of %zu | %zu | %zu | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | "
                     "%.2f | %.2fx | %s |\n",
-                    state.c_str(), t + 1, p.shares.size(), s.interior_entries, s.boundary_entries, s.start_ns, s.export_ns,
+                    state.c_str(), p.round_trip_ns, t + 1, p.shares.size(), s.interior_entries, s.boundary_entries, s.start_ns, s.export_ns,
                     s.interior_ns, s.wait_ns, s.boundary_ns, s.update_ns, s.end_ns, p.team_step_ns, p.one_forces_ns, p.one_update_ns,
                     p.one_step_ns() / static_cast<double>(p.shares.size()), p.one_step_ns() / p.team_step_ns,
                     p.same_end ? "yes" : "NO");
       out += line;
     }
   if (out.empty()) return out;
-  return "| state | thread | interior entries | boundary entries | region start | halo copies | interior | wait for the "
+  return "| state | core round trip, ns | thread | interior entries | boundary entries | region start | halo copies | interior | wait for the "
          "copies | boundary | update | wait at the end | the team's step | one thread: forces | one thread: update | its share per thread | "
-         "the team's gain | the same end |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
+         "the team's gain | the same end |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n" +
          out;
 }
 

@@ -36,6 +36,9 @@ struct StepParts {
   double one_update_ns = 0.0;       // one thread: integrate<false>
   std::uint64_t steps = 0, builds = 0;  // each run's (the same in both: the same trajectory)
   bool same_end = false;            // both runs ended in the same positions, bit for bit
+  // ns, the core round trip (core_round_trip.hpp) just before the runs: where the host had put
+  // the two hardware threads, which sets what the halo's lines cost.
+  double round_trip_ns = 0.0;
   double one_step_ns() const { return one_forces_ns + one_update_ns; }
 };
 

@@ -38,6 +38,7 @@ struct BenchArgs {
   std::uint64_t steps = 2000;
   int reps = 3;
   int copies = 3;  // runs of the two independent copies kept at their fastest; 0: none
+  int parts = 3;   // runs of the team's step part by part, and of the one-thread step, kept at their fastest; 0: none
   std::string out = "results/bench";
   std::vector<int> threads = {1, 2};
   std::vector<int> ranks = {1, 2};
@@ -375,14 +376,14 @@ int run(const BenchArgs& a, const std::string& command_line) {
   // The team's step part by part where it runs (step_parts.hpp), thread by thread.
   std::vector<std::pair<std::string, vem::bench::StepParts>> parts;
   for (int threads : a.threads) {
-    if (threads < 2) continue;
+    if (threads < 2 || a.parts < 1) continue;
     const int saved = omp_get_max_threads();
     for (const auto& [name, st] : states) {
       omp_set_num_threads(threads);
       vem::dem::System sys(vem::bench::bench_config(scene, vem::dem::DampingKind::viscous), st);
       sys.advance(kWarmUp);
       if (!sys.neighbors().force_shares().split_now(sys.state().size())) continue;  // one share: nothing to part
-      parts.emplace_back(name, vem::bench::time_step_parts(sys, a.steps, 3));
+      parts.emplace_back(name, vem::bench::time_step_parts(sys, a.steps, a.parts));
     }
     omp_set_num_threads(saved);
   }
@@ -391,9 +392,11 @@ int run(const BenchArgs& a, const std::string& command_line) {
           "moments inside the step (viscous damping, ns per particle-step over the "
        << a.steps
        << " steps after the warm-up, the list rebuilt by the stepper's rule between steps and not timed), against the "
-          "one-thread step (forces, then the update) over the same steps from the same state; the faster of 3 runs of "
-          "each. A thread's parts add up to the team's step; its share per thread is the one-thread step over the "
-          "team, what a split with no cost would give:\n\n"
+          "one-thread step (forces, then the update) over the same steps from the same state; the faster of "
+       << a.parts
+       << " runs of each, the core round trip measured just before (the host's placement of the threads sets what the halo's "
+          "lines cost). A thread's parts add up to the team's step; its share per thread is the one-thread step "
+          "over the team, what a split with no cost would give:\n\n"
        << vem::bench::step_parts_table(parts);
   // What the machine gives two threads that share nothing (two_copies.hpp), beside what the
   // engine's two threads gave in the timed runs above.
@@ -474,6 +477,11 @@ Command register_bench(CLI::App& app, const std::string& command_line) {
   sub->add_option("--copies", args->copies,
                   "Runs of two independent copies stepped at once, one a thread (the machine's own two-thread "
                   "ceiling; with 2 among --threads); 0: none")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--parts", args->parts,
+                  "Runs of the team's step part by part, each against a run of the one-thread step (with more "
+                  "than one among --threads); 0: none")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   sub->add_option("-o,--out", args->out, "Output folder")->capture_default_str();
