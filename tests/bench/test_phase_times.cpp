@@ -7,27 +7,14 @@
 
 #include <cmath>
 
+#include "../support/lattice.hpp"
 #include "phase_times.hpp"
 
 namespace vem::bench {
 namespace {
 
 vem::dem::System lattice(double mu, vem::dem::DampingKind damping, int side = 12) {
-  vem::dem::EngineConfig cfg;
-  cfg.species = {{"S", 1000.0, 1e3, mu > 0 ? 1e3 : 0.0, mu}};
-  cfg.box = vem::dem::PeriodicBox::cube(side);
-  cfg.skin = 0.05;
-  cfg.damping = {damping, 0.5, 1.0, {}};
-  cfg.inertia = {vem::dem::InertiaKind::floor, 1.0, 0};
-  vem::dem::ParticleState s;
-  for (int z = 0; z < side; ++z)
-    for (int y = 0; y < side; ++y)
-      for (int x = 0; x < side; ++x) {
-        s.position.push_back({x + 0.5, y + 0.5, z + 0.5});
-        s.radius.push_back(0.505);
-        s.species.push_back(0);
-      }
-  vem::dem::System sys(cfg, std::move(s));
+  vem::dem::System sys(test_support::lattice_config(side, damping, mu), test_support::lattice_state(side, 0.505, false));
   sys.advance(1);
   return sys;
 }

@@ -8,30 +8,16 @@
 
 #include <cmath>
 
+#include "../support/lattice.hpp"
 #include "step_parts.hpp"
 
 namespace vem::bench {
 namespace {
 
-// A jostled lattice of side^3 particles, overlapping, so the steps move them; from 16^3 = 4096
-// on, its half list has several domains.
+// A jostled lattice of side^3 particles (support/lattice.hpp), so the steps move them; from
+// 16^3 = 4096 on, its half list has several domains.
 vem::dem::System lattice(int side, vem::dem::DampingKind damping = vem::dem::DampingKind::viscous) {
-  vem::dem::EngineConfig cfg;
-  cfg.species = {{"S", 1000.0, 1e3, 0.0, 0.0}};
-  cfg.box = vem::dem::PeriodicBox::cube(side);
-  cfg.skin = 0.05;
-  cfg.damping = {damping, 0.5, 1.0, {}};
-  cfg.inertia = {vem::dem::InertiaKind::floor, 1.0, 0};
-  vem::dem::ParticleState s;
-  for (int z = 0; z < side; ++z)
-    for (int y = 0; y < side; ++y)
-      for (int x = 0; x < side; ++x) {
-        const double j = 0.03 * ((x * 7 + y * 13 + z * 5) % 11 - 5) / 5.0;
-        s.position.push_back({x + 0.5 + j, y + 0.5 - j, z + 0.5 + 0.5 * j});
-        s.radius.push_back(0.52);
-        s.species.push_back(0);
-      }
-  vem::dem::System sys(cfg, std::move(s));
+  vem::dem::System sys(test_support::lattice_config(side, damping), test_support::lattice_state(side, 0.52, true));
   sys.advance(1);
   return sys;
 }

@@ -10,26 +10,16 @@
 #include <cmath>
 #include <cstdint>
 
+#include "../support/lattice.hpp"
 #include "two_copies.hpp"
 
 namespace vem::bench {
 namespace {
 
-// A jostled lattice: particles a little out of place and overlapping, so the steps move them.
+// A jostled lattice (support/lattice.hpp): the steps move it.
 void lattice(vem::dem::EngineConfig& cfg, vem::dem::ParticleState& s, int side) {
-  cfg.species = {{"S", 1000.0, 1e3, 0.0, 0.0}};
-  cfg.box = vem::dem::PeriodicBox::cube(side);
-  cfg.skin = 0.05;
-  cfg.damping = {vem::dem::DampingKind::viscous, 0.5, 1.0, {}};
-  cfg.inertia = {vem::dem::InertiaKind::floor, 1.0, 0};
-  for (int z = 0; z < side; ++z)
-    for (int y = 0; y < side; ++y)
-      for (int x = 0; x < side; ++x) {
-        const double j = 0.03 * ((x * 7 + y * 13 + z * 5) % 11 - 5) / 5.0;
-        s.position.push_back({x + 0.5 + j, y + 0.5 - j, z + 0.5 + 0.5 * j});
-        s.radius.push_back(0.52);
-        s.species.push_back(0);
-      }
+  cfg = test_support::lattice_config(side, vem::dem::DampingKind::viscous);
+  s = test_support::lattice_state(side, 0.52, true);
 }
 
 TEST(TwoCopies, EveryRunStepsTheTrajectoryOfOneSystemAlone) {

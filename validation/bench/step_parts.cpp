@@ -38,15 +38,33 @@ struct ClockMarks {
 
 double ns(Clock::duration d) { return std::chrono::duration<double, std::nano>(d).count(); }
 
-// The team's run: every step through forces_and_update_in_shares with the clock's marks.
-template <class Damping>
-StepParts team_run(const vem::dem::System& sys, const Damping& damping, std::uint64_t steps, vem::dem::ParticleState& st) {
+// `steps` steps of the system's state into `st` on a half list rebuilt by the stepper's rule
+// (RebuildSchedule), `step(ctx)` taking each and returning its sums; returns the builds.
+template <class Step>
+std::uint64_t run_steps(const vem::dem::System& sys, std::uint64_t steps, vem::dem::ParticleState& st, Step&& step) {
   using namespace vem::dem;
   st = sys.state();
   NeighborList list(sys.config().skin, ListKind::half);
   StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
   RebuildSchedule schedule;
   bool due = schedule.start(ctx);
+  std::uint64_t builds = 0;
+  for (std::uint64_t k = 0; k < steps; ++k) {
+    if (due) {
+      list.build(st, sys.box());
+      schedule.rebuilt(ctx);
+      ++builds;
+    }
+    const StepSums sums = step(ctx);
+    due = schedule.after_step(ctx, sums.speed_squared, ctx.dt);
+  }
+  return builds;
+}
+
+// The team's run: every step through forces_and_update_in_shares with the clock's marks.
+template <class Damping>
+StepParts team_run(const vem::dem::System& sys, const Damping& damping, std::uint64_t steps, vem::dem::ParticleState& st) {
+  using namespace vem::dem;
   const int team = omp_get_max_threads();
   std::vector<Moments> moments(static_cast<std::size_t>(team));
   std::vector<StepSums> scratch;
@@ -54,13 +72,8 @@ StepParts team_run(const vem::dem::System& sys, const Damping& damping, std::uin
   p.shares.resize(static_cast<std::size_t>(team));
   p.steps = steps;
   Clock::duration whole{};
-  for (std::uint64_t k = 0; k < steps; ++k) {
-    if (due) {
-      list.build(st, sys.box());
-      schedule.rebuilt(ctx);
-      ++p.builds;
-    }
-    if (!shares_step_applies(ctx) || list.force_shares().team != team)
+  p.builds = run_steps(sys, steps, st, [&](StepContext& ctx) {
+    if (!shares_step_applies(ctx) || ctx.neighbors.force_shares().team != team)
       throw std::invalid_argument("time_step_parts: the half list does not split on this team of " + std::to_string(team) +
                                   " threads (too few particles, or a team of one)");
     const auto t0 = Clock::now();
@@ -78,17 +91,21 @@ StepParts team_run(const vem::dem::System& sys, const Damping& damping, std::uin
       s.update_ns += ns(m[5] - m[4]);
       s.end_ns += ns(t1 - m[5]);
     }
-    due = schedule.after_step(ctx, sums.speed_squared, ctx.dt);
-  }
+    // Each thread's entries in the list of this step (after the run: of its last build).
+    const ForceShares& shares = ctx.neighbors.force_shares();
+    for (std::size_t t = 0; t < p.shares.size(); ++t) {
+      StepParts::Share& s = p.shares[t];
+      s.interior_entries = 0;
+      for (const ForceShares::Rows& r : shares.rows[t])
+        s.interior_entries += ctx.neighbors.offsets()[r.end] - ctx.neighbors.offsets()[r.begin];
+      s.boundary_entries = shares.boundary[t].size();
+    }
+    return sums;
+  });
   const double per = static_cast<double>(steps) * static_cast<double>(st.size());
-  for (std::size_t t = 0; t < p.shares.size(); ++t) {
-    StepParts::Share& s = p.shares[t];
+  for (StepParts::Share& s : p.shares)
     for (double* v : {&s.start_ns, &s.export_ns, &s.interior_ns, &s.wait_ns, &s.boundary_ns, &s.update_ns, &s.end_ns})
       *v /= per;
-    const ForceShares& shares = list.force_shares();
-    for (const ForceShares::Rows& r : shares.rows[t]) s.interior_entries += list.offsets()[r.end] - list.offsets()[r.begin];
-    s.boundary_entries = shares.boundary[t].size();
-  }
   p.team_step_ns = ns(whole) / per;
   return p;
 }
@@ -98,20 +115,9 @@ template <class Damping>
 void one_thread_run(const vem::dem::System& sys, const Damping& damping, std::uint64_t steps, vem::dem::ParticleState& st,
                     double& forces_ns, double& update_ns, std::uint64_t& builds) {
   using namespace vem::dem;
-  st = sys.state();
-  NeighborList list(sys.config().skin, ListKind::half);
-  StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
-  RebuildSchedule schedule;
-  bool due = schedule.start(ctx);
   std::vector<StepSums> scratch;
   Clock::duration forces{}, update{};
-  builds = 0;
-  for (std::uint64_t k = 0; k < steps; ++k) {
-    if (due) {
-      list.build(st, sys.box());
-      schedule.rebuilt(ctx);
-      ++builds;
-    }
+  builds = run_steps(sys, steps, st, [&](StepContext& ctx) {
     const auto t0 = Clock::now();
     compute_forces(ctx, NoShear{});
     const auto t1 = Clock::now();
@@ -119,8 +125,8 @@ void one_thread_run(const vem::dem::System& sys, const Damping& damping, std::ui
     const auto t2 = Clock::now();
     forces += t1 - t0;
     update += t2 - t1;
-    due = schedule.after_step(ctx, sums.speed_squared, ctx.dt);
-  }
+    return sums;
+  });
   const double per = static_cast<double>(steps) * static_cast<double>(st.size());
   forces_ns = ns(forces) / per;
   update_ns = ns(update) / per;
