@@ -8,6 +8,7 @@
 
 #include "dem/force_kernel.hpp"
 #include "dem/integrator.hpp"
+#include "dem/subnormals.hpp"
 
 namespace vem::bench {
 
@@ -47,6 +48,9 @@ PhaseTimes time_phases(const vem::dem::System& sys, int repeats) {
   NeighborList list(sys.config().skin, ListKind::half);
   StepContext ctx{st, sys.box(), sys.pairs(), list, sys.dt()};
   const std::size_t n = st.size();
+  // As System::advance steps (subnormals.hpp): an update of velocities decayed into subnormals
+  // would otherwise cost many times a stepped one.
+  const FlushSubnormals flush(n >= static_cast<std::size_t>(kParallelMin));
   PhaseTimes t;
   t.build_ns = fastest_ns(repeats, n, [&] { list.build(st, sys.box()); });
   t.forces_ns = fastest_ns(repeats, n, [&] { compute_forces(ctx, NoShear{}); });

@@ -1,7 +1,7 @@
 #pragma once
 // Where one step's time goes in a given state: each part of a frictionless step timed on its
 // own, on a copy of the system's state and with the threads the caller set, through the very
-// kernels the stepper calls:
+// kernels the stepper calls (subnormals flushed, as the stepper has them):
 //   build    NeighborList::build (one rebuild of the half list and its force shares);
 //   forces   compute_forces (the pair pass);
 //   update   integrate with the system's damping (leapfrog, largest speed; without the kinetic
