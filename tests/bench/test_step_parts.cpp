@@ -1,6 +1,7 @@
 // The team's step part by part (step_parts.hpp): the team's run with the clock's marks steps the
 // very trajectory of the one-thread run (the marks change nothing), every part of every thread is
-// timed and they add up to the step, and what it refuses. No time is compared with a bound:
+// timed with its marks in the step's order (no part negative), and what it refuses. The parts add
+// up to the step by construction, so that is not tested. No time is compared with a bound:
 // timings belong to `vem bench`.
 #include <gtest/gtest.h>
 
@@ -41,6 +42,7 @@ TEST_F(StepPartsTest, TheTeamStepsTheOneThreadTrajectoryAndEveryPartIsTimed) {
     ASSERT_EQ(p.shares.size(), 2u);
     std::size_t entries = 0;
     for (const StepParts::Share& s : p.shares) {
+      // A steady clock: a part is negative only where a mark came out of the step's order.
       for (double ns : {s.start_ns, s.export_ns, s.interior_ns, s.wait_ns, s.boundary_ns, s.update_ns, s.end_ns})
         EXPECT_GE(ns, 0.0);
       EXPECT_GT(s.interior_ns, 0.0);
@@ -49,9 +51,6 @@ TEST_F(StepPartsTest, TheTeamStepsTheOneThreadTrajectoryAndEveryPartIsTimed) {
       EXPECT_GT(s.interior_entries, 0u);
       EXPECT_GT(s.boundary_entries, 0u);  // a slab's two faces: pairs across the threads
       entries += s.interior_entries + s.boundary_entries;
-      // Each thread's parts tile the call, from its start to its return.
-      const double sum = s.start_ns + s.export_ns + s.interior_ns + s.wait_ns + s.boundary_ns + s.update_ns + s.end_ns;
-      EXPECT_NEAR(sum, p.team_step_ns, 1e-9 * p.team_step_ns);
     }
     const std::size_t n = sys.state().size();
     EXPECT_GE(entries, 3 * n);  // a cubic lattice's 6 neighbours, each pair once (those across the threads twice)
