@@ -5,11 +5,21 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 #ifdef _OPENMP
 #include <omp.h>
+#endif
+
+// The scan's per-run lambdas are called about 14 times a row with a few candidates each: inlined,
+// their set-up is not paid per call.
+#if defined(__GNUC__)
+#define VEM_INLINE __attribute__((always_inline))
+#else
+#define VEM_INLINE
 #endif
 
 namespace vem::dem {
@@ -30,6 +40,17 @@ std::pair<std::size_t, std::size_t> share_of(const Segments& runs, std::size_t r
   return {first + len * static_cast<std::size_t>(t) / static_cast<std::size_t>(team),
           first + len * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team)};
 }
+
+// For the 4-bit mask of a scan's taken lanes: those lanes in order, packed to the front (the
+// rest 0), and how many (neighbor_list.cpp's prefilter appends them with one store).
+struct alignas(16) TakenLanes {
+  std::int32_t lane[4];
+};
+constexpr TakenLanes kTakenLanes[16] = {{{0, 0, 0, 0}}, {{0, 0, 0, 0}}, {{1, 0, 0, 0}}, {{0, 1, 0, 0}},
+                                        {{2, 0, 0, 0}}, {{0, 2, 0, 0}}, {{1, 2, 0, 0}}, {{0, 1, 2, 0}},
+                                        {{3, 0, 0, 0}}, {{0, 3, 0, 0}}, {{1, 3, 0, 0}}, {{0, 1, 3, 0}},
+                                        {{2, 3, 0, 0}}, {{0, 2, 3, 0}}, {{1, 2, 3, 0}}, {{0, 1, 2, 3}}};
+constexpr std::uint8_t kTakenCount[16] = {0, 1, 1, 2, 1, 2, 2, 3, 1, 2, 2, 3, 2, 3, 3, 4};
 
 // x rounded to float and back. GCC 12's SLP vectorizer dropped the round trip of three such
 // conversions in a row (-O2 and above; -fno-tree-slp-vectorize kept it), so that row i tested
@@ -275,11 +296,14 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
     }
     near_count = 0;
   };
+  struct Image {
+    int x, y, z;
+  };
 #if defined(VEM_HAVE_DOUBLE2)
+  const Vec3& l = box.edges();
   // Four candidates at a time, in float (the cut's slack: Stencil::cut2_float). A fold taken in
   // one precision and not the other happens only where a component is half an edge, and both
   // images are then half an edge long.
-  const Vec3& l = box.edges();
   const __m128 x_f = _mm_set1_ps(static_cast<float>(xi.x)), y_f = _mm_set1_ps(static_cast<float>(xi.y)),
                z_f = _mm_set1_ps(static_cast<float>(xi.z));
   const __m128 lx = _mm_set1_ps(static_cast<float>(l.x)), ly = _mm_set1_ps(static_cast<float>(l.y)),
@@ -293,6 +317,11 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
     const __m128 down = _mm_and_ps(_mm_cmplt_ps(d, _mm_xor_ps(h4, sign)), _mm_xor_ps(l4, sign));
     return _mm_sub_ps(d, _mm_or_ps(up, down));
   };
+  // Row i's float position moved by -l, 0 and +l along each axis (Image): where no fold is
+  // taken, one more rounding of about l 2^-24, inside the cut's slack (Stencil::cut2_float).
+  const __m128 x_img[3] = {_mm_sub_ps(x_f, lx), x_f, _mm_add_ps(x_f, lx)};
+  const __m128 y_img[3] = {_mm_sub_ps(y_f, ly), y_f, _mm_add_ps(y_f, ly)};
+  const __m128 z_img[3] = {_mm_sub_ps(z_f, lz), z_f, _mm_add_ps(z_f, lz)};
   __m128 cut2_f = _mm_setzero_ps();
   bool use_float = false;
 #endif
@@ -304,8 +333,13 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
     cut2_f = _mm_set1_ps(st.cut2_float);
 #endif
   };
+  // `image`: what brings this run's cells next to row i, added to its position in edges (+-1
+  // where the stencil crossed the box's face, else 0): the run's separations are then plain
+  // differences, each the minimum image, since a stencil that does not wrap onto itself spans at
+  // most half an edge each way (2 w + 2 <= n). One that wraps (`fold`) has no one image per
+  // cell, and folds each separation.
   auto scan_run = [&](const Grid& g, std::uint32_t begin, std::uint32_t end, std::uint32_t free_from,
-                      bool keep_lower) {
+                      bool keep_lower, Image image, bool fold) VEM_INLINE {
     const Grid::Entry* packed = g.packed.data();
 #if defined(VEM_HAVE_DOUBLE2)
     if (use_float) {
@@ -315,35 +349,41 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
       const __m128i end_v = _mm_set1_epi32(static_cast<int>(end));
       const __m128i free_v = _mm_set1_epi32(static_cast<int>(std::min(free_from, end)) - 1);
       const __m128i lower_v = _mm_set1_epi32(keep_lower ? -1 : 0);
-      for (std::uint32_t k = begin; k < end; k += 4) {
-        if (near_count + 4 > kNear) confirm();
-        // Four entries (x, y, z, index) as the columns of a 4 x 4 transpose: the grid's packed
-        // array holds three more entries than members, so k + 3 can be read.
-        const float* e = reinterpret_cast<const float*>(packed + k);
-        __m128 cx = _mm_loadu_ps(e), cy = _mm_loadu_ps(e + 4), cz = _mm_loadu_ps(e + 8), cj = _mm_loadu_ps(e + 12);
-        _MM_TRANSPOSE4_PS(cx, cy, cz, cj);
-        const __m128 dx = fold4(_mm_sub_ps(x_f, cx), lx, hx), dy = fold4(_mm_sub_ps(y_f, cy), ly, hy),
-                     dz = fold4(_mm_sub_ps(z_f, cz), lz, hz);
-        const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-        const __m128i kk = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), lanes);
-        const __m128i j = _mm_castps_si128(cj);
-        const __m128i by_index = _mm_or_si128(_mm_or_si128(_mm_cmpgt_epi32(kk, free_v), _mm_cmpgt_epi32(j, self_v)),
-                                              _mm_and_si128(lower_v, _mm_cmplt_epi32(j, self_v)));
-        const __m128i take = _mm_and_si128(_mm_and_si128(by_index, _mm_cmpgt_epi32(end_v, kk)),
-                                           _mm_castps_si128(_mm_cmplt_ps(r2, cut2_f)));
-        const unsigned bits = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(take)));
-        near[near_count] = k;
-        near_count += bits & 1u;
-        near[near_count] = k + 1;
-        near_count += (bits >> 1) & 1u;
-        near[near_count] = k + 2;
-        near_count += (bits >> 2) & 1u;
-        near[near_count] = k + 3;
-        near_count += bits >> 3;
-      }
+      const Image at = fold ? Image{0, 0, 0} : image;
+      const __m128 ix = x_img[at.x + 1], iy = y_img[at.y + 1], iz = z_img[at.z + 1];
+      auto candidates = [&](auto folded) VEM_INLINE {
+        for (std::uint32_t k = begin; k < end; k += 4) {
+          if (near_count + 4 > kNear) confirm();
+          // Four entries (x, y, z, index) as the columns of a 4 x 4 transpose: the grid's packed
+          // array holds three more entries than members, so k + 3 can be read.
+          const float* e = reinterpret_cast<const float*>(packed + k);
+          __m128 cx = _mm_loadu_ps(e), cy = _mm_loadu_ps(e + 4), cz = _mm_loadu_ps(e + 8), cj = _mm_loadu_ps(e + 12);
+          _MM_TRANSPOSE4_PS(cx, cy, cz, cj);
+          __m128 dx = _mm_sub_ps(ix, cx), dy = _mm_sub_ps(iy, cy), dz = _mm_sub_ps(iz, cz);
+          if constexpr (decltype(folded)::value) dx = fold4(dx, lx, hx), dy = fold4(dy, ly, hy), dz = fold4(dz, lz, hz);
+          const __m128 r2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
+          const __m128i kk = _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), lanes);
+          const __m128i j = _mm_castps_si128(cj);
+          const __m128i by_index = _mm_or_si128(_mm_or_si128(_mm_cmpgt_epi32(kk, free_v), _mm_cmpgt_epi32(j, self_v)),
+                                                _mm_and_si128(lower_v, _mm_cmplt_epi32(j, self_v)));
+          const __m128i take = _mm_and_si128(_mm_and_si128(by_index, _mm_cmpgt_epi32(end_v, kk)),
+                                             _mm_castps_si128(_mm_cmplt_ps(r2, cut2_f)));
+          // The taken slots, packed to the front of one store (near has room for four more).
+          const unsigned bits = static_cast<unsigned>(_mm_movemask_ps(_mm_castsi128_ps(take)));
+          const __m128i packed_lanes = _mm_load_si128(reinterpret_cast<const __m128i*>(kTakenLanes[bits].lane));
+          _mm_storeu_si128(reinterpret_cast<__m128i*>(near + near_count), _mm_add_epi32(_mm_set1_epi32(static_cast<int>(k)), packed_lanes));
+          near_count += kTakenCount[bits];
+        }
+      };
+      if (fold)
+        candidates(std::true_type{});
+      else
+        candidates(std::false_type{});
       return;
     }
 #endif
+    (void)image;
+    (void)fold;
     for (std::uint32_t k = begin; k < end; ++k) {
       if (near_count == kNear) confirm();
       const std::uint32_t j = packed[k].index;
@@ -351,26 +391,29 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
       near_count += static_cast<std::size_t>((k >= free_from) | (j > self) | (keep_lower & (j < self)));
     }
   };
-  // One (y, z) row of cells, x from home_x + dx_lo to home_x + dx_hi (wrapped): one or two
-  // contiguous runs, since a row's cells are adjacent in memory.
   // One (y, z) row of cells, x from x_lo over x_count cells (wrapped): one or two contiguous
   // runs, since a row's cells are adjacent in memory. `first_free` applies to the run that starts
   // at x_lo; the wrapped remainder is past the home cell, so it is all free unless nothing is.
+  // `image` holds the row's y and z images; each run gets its x one.
   auto scan_x = [&](const Grid& g, std::size_t row, int x_lo, int x_count, std::uint32_t first_free,
-                    bool keep_lower) {
+                    bool keep_lower, Image image, bool fold) VEM_INLINE {
     const int nx = g.n[0];
     const std::uint32_t rest_free = first_free == kNever ? kNever : 0u;
     auto at = [&](int c) { return g.start[row + static_cast<std::size_t>(c)]; };
+    const Image up{1, image.y, image.z}, down{-1, image.y, image.z};
     if (x_lo < 0) {
-      scan_run(g, at(x_lo + nx), at(nx), rest_free, keep_lower);
-      scan_run(g, at(0), at(x_lo + x_count), first_free, keep_lower);
+      scan_run(g, at(x_lo + nx), at(nx), rest_free, keep_lower, up, fold);
+      scan_run(g, at(0), at(x_lo + x_count), first_free, keep_lower, image, fold);
     } else if (x_lo + x_count > nx) {
-      scan_run(g, at(x_lo), at(nx), first_free, keep_lower);
-      scan_run(g, at(0), at(x_lo + x_count - nx), rest_free, keep_lower);
+      scan_run(g, at(x_lo), at(nx), first_free, keep_lower, image, fold);
+      scan_run(g, at(0), at(x_lo + x_count - nx), rest_free, keep_lower, down, fold);
     } else {
-      scan_run(g, at(x_lo), at(x_lo + x_count), first_free, keep_lower);
+      scan_run(g, at(x_lo), at(x_lo + x_count), first_free, keep_lower, image, fold);
     }
   };
+  // A cell c of a row of n, reached from the home cell's neighbourhood (c may be outside
+  // [0, n)): its image along that axis, +l below the face at 0, -l past the one at n.
+  auto image_of = [](int c, int n) { return c < 0 ? 1 : (c >= n ? -1 : 0); };
   auto wrap = [](int c, int n) { return c < 0 ? c + n : (c >= n ? c - n : c); };
   for (std::size_t b = 0; b < grids_.size(); ++b) {
     const Grid& g = grids_[b];
@@ -396,19 +439,24 @@ std::size_t NeighborList::scan_row(std::size_t i, const ParticleState& state, co
       // j > i of their own.
       const std::uint32_t free_from = (!full && b > a) ? 0u : kNever;
       for (int dz = 0; dz < count[2]; ++dz)
-        for (int dy = 0; dy < count[1]; ++dy)
-          scan_x(g, row_of(wrap(lo[2] + dz, g.n[2]), wrap(lo[1] + dy, g.n[1])), lo[0], count[0], free_from, full);
+        for (int dy = 0; dy < count[1]; ++dy) {
+          const int cz = lo[2] + dz, cy = lo[1] + dy;
+          scan_x(g, row_of(wrap(cz, g.n[2]), wrap(cy, g.n[1])), lo[0], count[0], free_from, full,
+                 Image{0, image_of(cy, g.n[1]), image_of(cz, g.n[2])}, wraps);
+        }
       confirm();
       continue;
     }
     // Half stencil of the particle's own grid.
     for (int dz = 0; dz <= w[2]; ++dz)
       for (int dy = dz == 0 ? 0 : -w[1]; dy <= w[1]; ++dy) {
-        const std::size_t row = row_of(wrap(home[2] + dz, g.n[2]), wrap(home[1] + dy, g.n[1]));
+        const int cz = home[2] + dz, cy = home[1] + dy;
+        const std::size_t row = row_of(wrap(cz, g.n[2]), wrap(cy, g.n[1]));
+        const Image image{0, image_of(cy, g.n[1]), image_of(cz, g.n[2])};
         if (dz == 0 && dy == 0)  // home cell (j > i), then the cells after it (all)
-          scan_x(g, row, home[0], w[0] + 1, g.start[row + static_cast<std::size_t>(home[0]) + 1], false);
+          scan_x(g, row, home[0], w[0] + 1, g.start[row + static_cast<std::size_t>(home[0]) + 1], false, image, false);
         else
-          scan_x(g, row, home[0] - w[0], 2 * w[0] + 1, 0u, false);
+          scan_x(g, row, home[0] - w[0], 2 * w[0] + 1, 0u, false, image, false);
       }
     confirm();
   }
