@@ -1,6 +1,7 @@
 #include "neighbor_list.hpp"
 
 #include "parallel.hpp"
+#include "spatial_order.hpp"
 #include "tight_resize.hpp"
 
 #include <algorithm>
@@ -520,7 +521,7 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
 #pragma omp single
       {
         for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-        if (split) force_domains(offsets_, runs_, domain_of_block_);
+        if (split) force_domains(offsets_, runs_, state.position, box, domain_of_block_);
       }
       if (split) {
         // Each row's interior length, in boundary_offsets_[i + 1] until split_offsets.
@@ -566,7 +567,7 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   if (in_place) {
     resize_tight(owners_, indices_.size());
     if (split) {
-      force_domains(offsets_, runs_, domain_of_block_);
+      force_domains(offsets_, runs_, state.position, box, domain_of_block_);
       place_rows_in_place(n);
     } else {
       std::fill(boundary_offsets_.begin(), boundary_offsets_.end(), offsets_[n]);
@@ -672,7 +673,8 @@ void NeighborList::fill_owners(std::size_t begin, std::size_t end) {
   }
 }
 
-void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::vector<std::uint8_t>& out) {
+void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::span<const Vec3> positions,
+                   const PeriodicBox& box, std::vector<std::uint8_t>& out) {
   const std::size_t n = offsets.size() - 1;
   const std::size_t blocks = (n + kForceRows - 1) / kForceRows;
   out.assign(blocks, 0);
@@ -681,12 +683,49 @@ void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& ru
   Segments whole;
   const Segments& split = block_runs(in_blocks, blocks, whole);
   const auto cost_before = force_cost_before(offsets, n);
-  for (int d = 0; d < kForceDomains; ++d)
-    for (std::size_t r = 0; r < split.count; ++r) {
-      const auto [begin, end] = block_stretch(split, r, d, kForceDomains, blocks, cost_before);
-      std::fill(out.begin() + static_cast<std::ptrdiff_t>(begin), out.begin() + static_cast<std::ptrdiff_t>(end),
-                static_cast<std::uint8_t>(d));
+  // The domains are places in the box, the same for every species: cut separately, by each
+  // run's own cost, a structural domain and the void domain of the same number ended at
+  // different places along the curve, and the pairs across that gap were boundary entries. So
+  // every block is put on the Morton curve by the median of its particles' codes (key: that
+  // code, then the block: a particle that has moved away from its block-mates does not move it), the
+  // blocks of all runs in that order are cut into kForceDomains stretches of equal cost, and in
+  // each run domain d takes as many blocks as the run has below cut d (contiguous, ascending;
+  // the stretches themselves where the run's particles are in Morton order).
+  std::vector<std::uint64_t> key(blocks);
+  std::uint32_t codes[kForceRows];
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t first = b * kForceRows, count = std::min(n, first + kForceRows) - first;
+    for (std::size_t k = 0; k < count; ++k) codes[k] = morton_code(positions[first + k], box);
+    std::nth_element(codes, codes + count / 2, codes + count);
+    key[b] = (static_cast<std::uint64_t>(codes[count / 2]) << 32) | b;
+  }
+  std::vector<std::uint64_t> along = key;
+  std::sort(along.begin(), along.end());
+  const auto cost_of = [&](std::size_t b) { return static_cast<double>(cost_before(b + 1) - cost_before(b)); };
+  const double total = static_cast<double>(cost_before(blocks));
+  std::uint64_t cut[kForceDomains] = {};  // blocks with keys below cut[d] are in domains below d
+  double before = 0.0;
+  int d = 1;
+  for (std::size_t m = 0; m < blocks && d < kForceDomains; ++m) {
+    while (d < kForceDomains && before >= total * d / kForceDomains) cut[d++] = along[m];
+    before += cost_of(static_cast<std::size_t>(along[m] & 0xffffffffu));
+  }
+  while (d < kForceDomains) cut[d++] = ~std::uint64_t{0};
+  for (std::size_t r = 0; r < split.count; ++r) {
+    const std::size_t r_begin = split.bounds[r], r_end = std::min(split.bounds[r + 1], blocks);
+    // Domain d's blocks in run r: from the count of the run's keys below cut[d].
+    std::size_t first = r_begin;
+    for (int e = 0; e < kForceDomains; ++e) {
+      std::size_t last = r_end;
+      if (e + 1 < kForceDomains) {
+        last = r_begin;
+        for (std::size_t b = r_begin; b < r_end; ++b) last += key[b] < cut[e + 1];
+      }
+      std::fill(out.begin() + static_cast<std::ptrdiff_t>(first), out.begin() + static_cast<std::ptrdiff_t>(last),
+                static_cast<std::uint8_t>(e));
+      first = std::max(first, last);
     }
+  }
 }
 
 void share_force_rows(std::size_t n, std::size_t interior_end, const std::vector<std::uint32_t>& indices,

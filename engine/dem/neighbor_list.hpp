@@ -107,9 +107,10 @@ struct ForceShares {
 };
 
 // The domain of each block of a list of n rows (offsets: each row's first entry, n + 1 of them,
-// rows contiguous) split by `runs`: kForceDomains domains from kForceMinBlocks blocks on, else
-// one (all 0).
-void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::vector<std::uint8_t>& out);
+// rows contiguous) split by `runs`, the particles at `positions` in `box`: kForceDomains
+// domains from kForceMinBlocks blocks on, else one (all 0).
+void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::span<const Vec3> positions,
+                   const PeriodicBox& box, std::vector<std::uint8_t>& out);
 
 // The shares among `team` threads of a list whose interior entries end at `interior_end` (the
 // boundary entries after it; owners and indices, one per entry), its blocks' domains

@@ -24,13 +24,15 @@ std::uint32_t lattice(double x, double edge) {
 
 }  // namespace
 
-std::vector<std::uint32_t> morton_order(std::span<const Vec3> positions, const PeriodicBox& box) {
+std::uint32_t morton_code(const Vec3& p, const PeriodicBox& box) {
   const Vec3 l = box.edges();
+  return spread3(lattice(p.x, l.x)) | (spread3(lattice(p.y, l.y)) << 1) | (spread3(lattice(p.z, l.z)) << 2);
+}
+
+std::vector<std::uint32_t> morton_order(std::span<const Vec3> positions, const PeriodicBox& box) {
   std::vector<std::uint64_t> key(positions.size());
   for (std::size_t i = 0; i < positions.size(); ++i) {
-    const Vec3& p = positions[i];
-    const std::uint64_t code = spread3(lattice(p.x, l.x)) | (spread3(lattice(p.y, l.y)) << 1) |
-                               (spread3(lattice(p.z, l.z)) << 2);
+    const std::uint64_t code = morton_code(positions[i], box);
     key[i] = (code << 32) | static_cast<std::uint64_t>(i);  // ties by index
   }
   std::sort(key.begin(), key.end());

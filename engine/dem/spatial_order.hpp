@@ -12,6 +12,10 @@
 
 namespace vem::dem {
 
+// The Morton code of a position on a 1024^3 lattice of the box (30 bits: x in bit 3k, y in
+// 3k + 1, z in 3k + 2 of lattice bit k).
+std::uint32_t morton_code(const Vec3& p, const PeriodicBox& box);
+
 // Indices 0 .. n-1 ordered by the Morton code of each position on a 1024^3 lattice of the box,
 // ties by index: deterministic, and the same on every machine.
 std::vector<std::uint32_t> morton_order(std::span<const Vec3> positions, const PeriodicBox& box);

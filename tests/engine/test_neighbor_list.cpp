@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
+#include "dem/spatial_order.hpp"
 #include "dem/system.hpp"
 #include "helpers.hpp"
 
@@ -407,6 +409,60 @@ TEST(NeighborList, TheListsPartsAndDomainsDoNotDependOnTheTeam) {
     EXPECT_EQ(list.owners(), one.owners());
   }
   omp_set_num_threads(saved_threads);
+}
+
+TEST(NeighborList, TheDomainsArePlacesTheSameForEverySpecies) {
+  // Structural particles fill the box, voids only its lower half, each species in Morton order
+  // (as the protocol places them). Cut by each run's own cost, the voids' domains would all lie
+  // in the lower half, beside the structural domains of the lower half and of the upper: the
+  // pairs between them boundary entries. As places, along the curve (each block at its
+  // particles' median code) the domains ascend across both runs, and each holds an eighth of
+  // the list's cost (a row's entries plus one) to within one block's.
+  const PeriodicBox box = PeriodicBox::cube(24.0);
+  Random rng(21);
+  ParticleState st = test::random_scene(rng, box, {{0, 0.5, 3000}}, 0.0, 0.0);
+  const ParticleState voids = test::random_scene(rng, PeriodicBox({24.0, 24.0, 12.0}), {{1, 0.25, 1500}}, 0.0, 0.0);
+  for (std::size_t begin : {std::size_t{0}, st.size()}) {
+    const ParticleState& from = begin == 0 ? st : voids;
+    const auto order = morton_order(from.position, box);
+    ParticleState sorted = from;
+    apply_order(sorted.position, order);
+    if (begin == 0) {
+      st = sorted;
+      continue;
+    }
+    st.position.insert(st.position.end(), sorted.position.begin(), sorted.position.end());
+    st.radius.insert(st.radius.end(), sorted.radius.begin(), sorted.radius.end());
+    st.species.insert(st.species.end(), sorted.species.begin(), sorted.species.end());
+  }
+  NeighborList list(0.1, ListKind::half);
+  list.build(st, box);
+  const auto& domain = list.domain_of_block();
+  const std::size_t n = st.size(), blocks = domain.size();
+  std::vector<std::uint32_t> median(blocks);
+  std::vector<double> cost(blocks, 0.0);
+  for (std::size_t b = 0; b < blocks; ++b) {
+    std::vector<std::uint32_t> codes;
+    for (std::size_t i = b * kForceRows; i < std::min(n, (b + 1) * kForceRows); ++i) {
+      codes.push_back(morton_code(st.position[i], box));
+      cost[b] += static_cast<double>(list.row_size(i) + 1);
+    }
+    std::nth_element(codes.begin(), codes.begin() + static_cast<std::ptrdiff_t>(codes.size() / 2), codes.end());
+    median[b] = codes[codes.size() / 2];
+  }
+  std::size_t out_of_order = 0;
+  for (std::size_t b = 0; b < blocks; ++b)
+    for (std::size_t c = 0; c < blocks; ++c) out_of_order += median[b] < median[c] && domain[b] > domain[c];
+  EXPECT_EQ(out_of_order, 0u);
+  const std::size_t first_void_block = 3000 / kForceRows + 1;
+  EXPECT_LT(*std::max_element(domain.begin() + static_cast<std::ptrdiff_t>(first_void_block), domain.end()), kForceDomains - 1)
+      << "the voids' blocks reach the last domain, in the upper half";
+  std::vector<double> domain_cost(kForceDomains, 0.0);
+  for (std::size_t b = 0; b < blocks; ++b) domain_cost[domain[b]] += cost[b];
+  const double total = std::accumulate(cost.begin(), cost.end(), 0.0);
+  const double widest = *std::max_element(cost.begin(), cost.end());
+  for (int d = 0; d < kForceDomains; ++d) EXPECT_NEAR(domain_cost[static_cast<std::size_t>(d)], total / kForceDomains, widest) << d;
+  expect_shares_well_formed(list);
 }
 
 TEST_P(ListKinds, BuildInsideAnotherParallelRegionScansEveryRow) {

@@ -28,7 +28,8 @@ fi
 bin="$work/fuzz_scene"
 sources=("$here/fuzz_scene.cpp" "$root/engine/vem/json_reader.cpp" "$root/engine/vem/scene.cpp"
          "$root/engine/vem/scene_json.cpp" "$root/engine/dem/inertia.cpp" "$root/engine/dem/stepper.cpp" "$root/engine/dem/fire.cpp"
-         "$root/engine/dem/neighbor_list.cpp" "$root/engine/dem/contact_scales.cpp" "$root/engine/dem/vector_width.cpp")
+         "$root/engine/dem/neighbor_list.cpp" "$root/engine/dem/spatial_order.cpp" "$root/engine/dem/contact_scales.cpp"
+         "$root/engine/dem/vector_width.cpp")
 # Rebuild only when a source or header changed.
 stamp="$(cat "${sources[@]}" "$root"/engine/vem/*.hpp "$root"/engine/dem/*.hpp "$0" | sha1sum | cut -c1-16)"
 if [ ! -x "$bin" ] || [ "$(cat "$bin.stamp" 2>/dev/null)" != "$stamp" ]; then
