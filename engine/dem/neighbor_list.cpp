@@ -691,11 +691,15 @@ void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& ru
   // blocks of all runs in that order are cut into kForceDomains stretches of equal cost, and in
   // each run domain d takes as many blocks as the run has below cut d (contiguous, ascending;
   // the stretches themselves where the run's particles are in Morton order).
+  // The median of every fourth particle's code: a serial pass of the build, and a quarter of
+  // a block's particles place it as well as all of them.
+  constexpr std::size_t kEvery = 4;
   std::vector<std::uint64_t> key(blocks);
-  std::uint32_t codes[kForceRows];
+  std::uint32_t codes[kForceRows / kEvery];
   for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t first = b * kForceRows, count = std::min(n, first + kForceRows) - first;
-    for (std::size_t k = 0; k < count; ++k) codes[k] = morton_code(positions[first + k], box);
+    const std::size_t first = b * kForceRows, end = std::min(n, first + kForceRows);
+    std::size_t count = 0;
+    for (std::size_t i = first; i < end; i += kEvery) codes[count++] = morton_code(positions[i], box);
     std::nth_element(codes, codes + count / 2, codes + count);
     key[b] = (static_cast<std::uint64_t>(codes[count / 2]) << 32) | b;
   }

@@ -415,9 +415,9 @@ TEST(NeighborList, TheDomainsArePlacesTheSameForEverySpecies) {
   // Structural particles fill the box, voids only its lower half, each species in Morton order
   // (as the protocol places them). Cut by each run's own cost, the voids' domains would all lie
   // in the lower half, beside the structural domains of the lower half and of the upper: the
-  // pairs between them boundary entries. As places, along the curve (each block at its
-  // particles' median code) the domains ascend across both runs, and each holds an eighth of
-  // the list's cost (a row's entries plus one) to within one block's.
+  // pairs between them boundary entries. As places, along the curve (each block at the median
+  // code of every fourth of its particles) the domains ascend across both runs, and each holds
+  // an eighth of the list's cost (a row's entries plus one) to within one block's.
   const PeriodicBox box = PeriodicBox::cube(24.0);
   Random rng(21);
   ParticleState st = test::random_scene(rng, box, {{0, 0.5, 3000}}, 0.0, 0.0);
@@ -444,7 +444,7 @@ TEST(NeighborList, TheDomainsArePlacesTheSameForEverySpecies) {
   for (std::size_t b = 0; b < blocks; ++b) {
     std::vector<std::uint32_t> codes;
     for (std::size_t i = b * kForceRows; i < std::min(n, (b + 1) * kForceRows); ++i) {
-      codes.push_back(morton_code(st.position[i], box));
+      if ((i - b * kForceRows) % 4 == 0) codes.push_back(morton_code(st.position[i], box));
       cost[b] += static_cast<double>(list.row_size(i) + 1);
     }
     std::nth_element(codes.begin(), codes.begin() + static_cast<std::ptrdiff_t>(codes.size() / 2), codes.end());
