@@ -91,17 +91,44 @@ int NeighborList::Grid::cell_of(const Vec3& p) const {
 }
 
 void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
+  // Each grid's count and largest radius run by run where every run of runs_ holds one species
+  // (a run's radii in one flat loop); particle by particle otherwise. The loop over particles
+  // carried a grid's count and radius through memory, a store-to-load round trip a particle, in
+  // the build's serial part. A largest radius is the same in any order.
+  const std::uint8_t* species = state.species.data();
+  const double* radius = state.radius.data();
+  bool pure = true;
   std::size_t species_count = 0;
-  for (auto s : state.species) species_count = std::max<std::size_t>(species_count, s + 1u);
+  for (std::size_t r = 0; r < runs_.count; ++r) {
+    const std::size_t begin = runs_.bounds[r], end = runs_.bounds[r + 1];
+    const std::uint8_t first = species[begin];
+    std::uint8_t other = 0;
+    for (std::size_t i = begin; i < end; ++i) other |= static_cast<std::uint8_t>(species[i] ^ first);
+    pure = pure && other == 0;
+    species_count = std::max<std::size_t>(species_count, first + 1u);
+  }
+  if (!pure)
+    for (std::size_t i = 0; i < state.size(); ++i) species_count = std::max<std::size_t>(species_count, species[i] + 1u);
   grids_.resize(species_count);
   for (auto& g : grids_) {
     g.count = 0;
     g.r_max = 0.0;
   }
-  for (std::size_t i = 0; i < state.size(); ++i) {
-    Grid& g = grids_[state.species[i]];
-    ++g.count;
-    g.r_max = std::max(g.r_max, state.radius[i]);
+  if (pure) {
+    for (std::size_t r = 0; r < runs_.count; ++r) {
+      const std::size_t begin = runs_.bounds[r], end = runs_.bounds[r + 1];
+      Grid& g = grids_[species[begin]];
+      double r_max = g.r_max;
+      for (std::size_t i = begin; i < end; ++i) r_max = std::max(r_max, radius[i]);
+      g.count += end - begin;
+      g.r_max = r_max;
+    }
+  } else {
+    for (std::size_t i = 0; i < state.size(); ++i) {
+      Grid& g = grids_[species[i]];
+      ++g.count;
+      g.r_max = std::max(g.r_max, radius[i]);
+    }
   }
   const double edges[3] = {box.edges().x, box.edges().y, box.edges().z};
   // Rounding a coordinate in [0, l) to float moves it by at most l 2^-24, so a separation's
@@ -488,8 +515,10 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   boundary_offsets_.resize(n + 1);
   // Half lists of several domains split each row into its two parts once every row's length is
   // known (the domains balance the rows' costs); the others hold one part.
-  const bool split = kind_ == ListKind::half && static_cast<long long>((n + kForceRows - 1) / kForceRows) >= kForceMinBlocks;
-  if (!split) domain_of_block_.assign((n + kForceRows - 1) / kForceRows, 0);
+  const std::size_t blocks = (n + kForceRows - 1) / kForceRows;
+  const bool split = kind_ == ListKind::half && static_cast<long long>(blocks) >= kForceMinBlocks;
+  if (split) resize_tight(block_keys_, blocks);
+  else domain_of_block_.assign(blocks, 0);
   // Rows are scanned in particle order (Morton order within a species: consecutive rows share
   // their candidates in cache). On one thread they are written in place; on several, each
   // thread takes the same share of every species' run, as the force passes do (Segments), into
@@ -517,11 +546,16 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
       auto& rows = thread_rows_[static_cast<std::size_t>(t)];
       rows.resize(rows.capacity());
       scan_share(t, team, state, box, rows, false);
+      // The blocks' places, each thread a stretch (a serial pass of the build before).
+      if (split)
+        block_keys(state.position, box, blocks * static_cast<std::size_t>(t) / static_cast<std::size_t>(team),
+                   blocks * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team), block_keys_.data());
 #pragma omp barrier
 #pragma omp single
       {
-        for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] += offsets_[i];
-        if (split) force_domains(offsets_, runs_, state.position, box, domain_of_block_);
+        std::uint32_t end = 0;
+        for (std::size_t i = 0; i < n; ++i) offsets_[i + 1] = end += offsets_[i + 1];
+        if (split) force_domains(offsets_, runs_, block_keys_, domain_of_block_);
       }
       if (split) {
         // Each row's interior length, in boundary_offsets_[i + 1] until split_offsets.
@@ -567,7 +601,8 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   if (in_place) {
     resize_tight(owners_, indices_.size());
     if (split) {
-      force_domains(offsets_, runs_, state.position, box, domain_of_block_);
+      block_keys(state.position, box, 0, blocks, block_keys_.data());
+      force_domains(offsets_, runs_, block_keys_, domain_of_block_);
       place_rows_in_place(n);
     } else {
       std::fill(boundary_offsets_.begin(), boundary_offsets_.end(), offsets_[n]);
@@ -590,16 +625,22 @@ std::uint32_t NeighborList::interior_count(std::size_t i, const std::uint32_t* r
 
 void NeighborList::split_offsets(std::size_t n) {
   // offsets_ from the rows' starts to their interior parts' starts; boundary_offsets_ from the
-  // interior lengths to the boundary parts' starts, after the last interior entry.
-  std::uint32_t row_start = 0;
+  // interior lengths to the boundary parts' starts, after the last interior entry. The sums run
+  // in registers (read back from the arrays, each was a store-to-load round trip a row, in the
+  // build's serial part), the boundary part's from 0, then moved past the interior part.
+  std::uint32_t* first = offsets_.data();
+  std::uint32_t* boundary = boundary_offsets_.data();
+  std::uint32_t row_start = 0, interior = 0, outside = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t next = offsets_[i + 1], in = boundary_offsets_[i + 1];
-    offsets_[i + 1] = offsets_[i] + in;
-    boundary_offsets_[i + 1] = (next - row_start) - in;
+    const std::uint32_t next = first[i + 1], in = boundary[i + 1];
+    interior += in;
+    outside += (next - row_start) - in;
+    first[i + 1] = interior;
+    boundary[i + 1] = outside;
     row_start = next;
   }
-  boundary_offsets_[0] = offsets_[n];
-  for (std::size_t i = 0; i < n; ++i) boundary_offsets_[i + 1] += boundary_offsets_[i];
+  boundary[0] = 0;
+  for (std::size_t i = 0; i <= n; ++i) boundary[i] += interior;
 }
 
 std::size_t NeighborList::place_row(std::size_t i, const std::uint32_t* row) {
@@ -673,8 +714,23 @@ void NeighborList::fill_owners(std::size_t begin, std::size_t end) {
   }
 }
 
-void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::span<const Vec3> positions,
-                   const PeriodicBox& box, std::vector<std::uint8_t>& out) {
+void block_keys(std::span<const Vec3> positions, const PeriodicBox& box, std::size_t b_begin, std::size_t b_end,
+                std::uint64_t* keys) {
+  // A quarter of a block's particles place it as well as all of them, at a quarter of the cost.
+  constexpr std::size_t kEvery = 4;
+  const std::size_t n = positions.size();
+  std::uint32_t codes[kForceRows / kEvery];
+  for (std::size_t b = b_begin; b < b_end; ++b) {
+    const std::size_t first = b * kForceRows, end = std::min(n, first + kForceRows);
+    std::size_t count = 0;
+    for (std::size_t i = first; i < end; i += kEvery) codes[count++] = morton_code(positions[i], box);
+    std::nth_element(codes, codes + count / 2, codes + count);
+    keys[b] = (static_cast<std::uint64_t>(codes[count / 2]) << 32) | b;
+  }
+}
+
+void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::span<const std::uint64_t> keys,
+                   std::vector<std::uint8_t>& out) {
   const std::size_t n = offsets.size() - 1;
   const std::size_t blocks = (n + kForceRows - 1) / kForceRows;
   out.assign(blocks, 0);
@@ -686,24 +742,12 @@ void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& ru
   // The domains are places in the box, the same for every species: cut separately, by each
   // run's own cost, a structural domain and the void domain of the same number ended at
   // different places along the curve, and the pairs across that gap were boundary entries. So
-  // every block is put on the Morton curve by the median of its particles' codes (key: that
-  // code, then the block: a particle that has moved away from its block-mates does not move it), the
-  // blocks of all runs in that order are cut into kForceDomains stretches of equal cost, and in
-  // each run domain d takes as many blocks as the run has below cut d (contiguous, ascending;
-  // the stretches themselves where the run's particles are in Morton order).
-  // The median of every fourth particle's code: a serial pass of the build, and a quarter of
-  // a block's particles place it as well as all of them.
-  constexpr std::size_t kEvery = 4;
-  std::vector<std::uint64_t> key(blocks);
-  std::uint32_t codes[kForceRows / kEvery];
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t first = b * kForceRows, end = std::min(n, first + kForceRows);
-    std::size_t count = 0;
-    for (std::size_t i = first; i < end; i += kEvery) codes[count++] = morton_code(positions[i], box);
-    std::nth_element(codes, codes + count / 2, codes + count);
-    key[b] = (static_cast<std::uint64_t>(codes[count / 2]) << 32) | b;
-  }
-  std::vector<std::uint64_t> along = key;
+  // the blocks of all runs, in the order of their places on the Morton curve (block_keys), are
+  // cut into kForceDomains stretches of equal cost, and in each run domain d takes as many
+  // blocks as the run has below cut d (contiguous, ascending; the stretches themselves where
+  // the run's particles are in Morton order).
+  const std::span<const std::uint64_t> key = keys.first(blocks);
+  std::vector<std::uint64_t> along(key.begin(), key.end());
   std::sort(along.begin(), along.end());
   const auto cost_of = [&](std::size_t b) { return static_cast<double>(cost_before(b + 1) - cost_before(b)); };
   const double total = static_cast<double>(cost_before(blocks));
@@ -831,7 +875,7 @@ std::size_t ForceShares::memory_bytes() const {
 std::size_t NeighborList::memory_bytes() const {
   std::size_t b = (offsets_.capacity() + boundary_offsets_.capacity() + indices_.capacity() + owners_.capacity()) *
                       sizeof(std::uint32_t) +
-                  domain_of_block_.capacity() + shares_.memory_bytes();
+                  domain_of_block_.capacity() + block_keys_.capacity() * sizeof(std::uint64_t) + shares_.memory_bytes();
   for (const auto& rows : thread_rows_) b += rows.capacity() * sizeof(std::uint32_t);
   for (const auto& g : grids_) b += g.start.capacity() * sizeof(std::uint32_t) + g.packed.capacity() * sizeof(Grid::Entry);
   b += stencils_.capacity() * sizeof(Stencil);

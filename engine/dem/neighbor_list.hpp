@@ -106,11 +106,18 @@ struct ForceShares {
   std::size_t memory_bytes() const;
 };
 
+// The places on the Morton curve of blocks [b_begin, b_end) of kForceRows particles at
+// `positions` in `box`, into keys[b]: the median Morton code of every fourth particle of block b
+// in the high half, b in the low half (the median: a particle that has moved away from its
+// block-mates does not move the block).
+void block_keys(std::span<const Vec3> positions, const PeriodicBox& box, std::size_t b_begin, std::size_t b_end,
+                std::uint64_t* keys);
+
 // The domain of each block of a list of n rows (offsets: each row's first entry, n + 1 of them,
-// rows contiguous) split by `runs`, the particles at `positions` in `box`: kForceDomains
-// domains from kForceMinBlocks blocks on, else one (all 0).
-void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::span<const Vec3> positions,
-                   const PeriodicBox& box, std::vector<std::uint8_t>& out);
+// rows contiguous) split by `runs`, the blocks' places `keys` (block_keys, one a block):
+// kForceDomains domains from kForceMinBlocks blocks on, else one (all 0).
+void force_domains(const std::vector<std::uint32_t>& offsets, const Segments& runs, std::span<const std::uint64_t> keys,
+                   std::vector<std::uint8_t>& out);
 
 // The shares among `team` threads of a list whose interior entries end at `interior_end` (the
 // boundary entries after it; owners and indices, one per entry), its blocks' domains
@@ -242,6 +249,7 @@ class NeighborList {
   std::vector<std::uint32_t> offsets_;
   std::vector<std::uint32_t> boundary_offsets_;
   std::vector<std::uint8_t> domain_of_block_;
+  std::vector<std::uint64_t> block_keys_;  // half lists of several domains: block_keys at the build
   std::vector<std::uint32_t> indices_;
   std::vector<std::uint32_t> owners_;
   ForceShares shares_;
