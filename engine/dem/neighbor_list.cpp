@@ -175,42 +175,75 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
     }
 }
 
-// Counting sort by cell; indices ascend within a cell because i ascends. The cell is found twice
-// (count, then place) rather than kept: scratch for it would be 4 bytes per particle.
+// Counting sort by cell; indices ascend within a cell because i ascends. Each particle's cell is
+// found once, into scratch for this sort alone (4 bytes a particle; a list kept between builds
+// holds none of it), and read back by the count and the placement.
+//
+// On a team each thread finds the cells of one stretch of particles, then counts and places,
+// over all particles in ascending order, only those in its own share of every grid's cells: a
+// cell takes its members in ascending order, as on one thread, and each thread writes only its
+// cells' slots. (Each thread placing its own stretch of particles, members of one cell came
+// from both threads, and their slots, a few to a cache line, were written by both cores in
+// turn: no faster than one thread.) Every thread reads every particle's cell twice, 5 bytes a
+// particle: a share of the cells, not of the particles, is what scales.
 void NeighborList::sort_into_cells(const ParticleState& state, int threads) {
   const std::size_t n = state.size();
+  const std::size_t grid_count = grids_.size();
+  std::vector<std::uint32_t> cell(n);               // each particle's cell in its grid
+  std::vector<std::vector<std::uint32_t>> next(grid_count);  // each cell's next free slot
+  for (std::size_t k = 0; k < grid_count; ++k) next[k].resize(grids_[k].start.size() - 1);
+  std::vector<std::uint32_t> members(grid_count * static_cast<std::size_t>(std::max(threads, 1)));
+  const std::uint8_t* species = state.species.data();
+  const Vec3* position = state.position.data();
+  const auto body = [&](int t, int team, auto&& barrier) {
+    const auto share = [&](std::size_t size, int u) {
+      return size * static_cast<std::size_t>(u) / static_cast<std::size_t>(team);
+    };
+    for (std::size_t i = share(n, t), end = share(n, t + 1); i < end; ++i)
+      cell[i] = static_cast<std::uint32_t>(grids_[species[i]].cell_of(position[i]));
+    barrier();
+    // Thread t's cells of grid k: [first[k], last[k]); counts in start[c + 1].
+    std::uint32_t first[256], last[256];
+    for (std::size_t k = 0; k < grid_count; ++k) {
+      const std::size_t cells = grids_[k].start.size() - 1;
+      first[k] = static_cast<std::uint32_t>(share(cells, t));
+      last[k] = static_cast<std::uint32_t>(share(cells, t + 1));
+    }
+    const auto mine = [&](std::uint8_t k, std::uint32_t c) { return c - first[k] < last[k] - first[k]; };
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint8_t k = species[i];
+      const std::uint32_t c = cell[i];
+      if (mine(k, c)) ++grids_[k].start[c + 1];
+    }
+    for (std::size_t k = 0; k < grid_count; ++k) {
+      std::uint32_t* start = grids_[k].start.data();
+      std::uint32_t sum = 0;
+      for (std::uint32_t c = first[k]; c < last[k]; ++c) start[c + 1] = sum += start[c + 1];
+      members[k * static_cast<std::size_t>(team) + static_cast<std::size_t>(t)] = sum;
+    }
+    barrier();
+    for (std::size_t k = 0; k < grid_count; ++k) {
+      std::uint32_t before = 0;  // the members of the cells before thread t's
+      for (int u = 0; u < t; ++u) before += members[k * static_cast<std::size_t>(team) + static_cast<std::size_t>(u)];
+      std::uint32_t* start = grids_[k].start.data();
+      std::uint32_t* slot = next[k].data();
+      if (first[k] < last[k]) slot[first[k]] = before;
+      for (std::uint32_t c = first[k]; c < last[k]; ++c) {
+        start[c + 1] += before;
+        if (c + 1 < last[k]) slot[c + 1] = start[c + 1];
+      }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint8_t k = species[i];
+      const std::uint32_t c = cell[i];
+      if (mine(k, c)) grids_[k].packed[next[k][c]++] = packed_entry(position[i], i);
+    }
+  };
+  // start[0] is 0 (bin() zeroed the counts); the cells' ends start[c + 1] come from the sums.
   if (threads <= 1) {
-    for (std::size_t i = 0; i < n; ++i) {
-      Grid& g = grids_[state.species[i]];
-      ++g.start[static_cast<std::size_t>(g.cell_of(state.position[i])) + 1];
-    }
-    for (auto& g : grids_)
-      for (std::size_t c = 1; c < g.start.size(); ++c) g.start[c] += g.start[c - 1];
-    for (std::size_t i = 0; i < n; ++i) {
-      Grid& g = grids_[state.species[i]];
-      // start[c] is the next free slot of cell c during the fill, and start[c + 1] after it.
-      const std::uint32_t slot = g.start[static_cast<std::size_t>(g.cell_of(state.position[i]))]++;
-      g.packed[slot] = packed_entry(state.position[i], i);
-    }
-    for (auto& g : grids_) {
-      if (g.count == 0) continue;
-      for (std::size_t c = g.start.size() - 1; c > 0; --c) g.start[c] = g.start[c - 1];
-      g.start[0] = 0;
-    }
+    body(0, 1, [] {});
     return;
   }
-  // On a team (a serial sort was a tenth of a two-thread build, and more of a larger team's),
-  // each thread counts one contiguous stretch of indices into counts of its own (every grid's
-  // cells, grid after grid), the counts become each thread's first slot in each cell (cell by
-  // cell, the threads in order), and each thread places its stretch from there. A cell takes the
-  // threads' members in thread order, each thread's ascending: the one-thread sort's arrays.
-  std::vector<std::size_t> first_cell(grids_.size() + 1, 0);
-  for (std::size_t k = 0; k < grids_.size(); ++k) first_cell[k + 1] = first_cell[k] + grids_[k].start.size() - 1;
-  const std::size_t cells = first_cell.back();
-  // Scratch for this sort alone (4 bytes a cell a thread, about as many cells as particles): a
-  // list kept between builds holds none of it.
-  std::vector<std::vector<std::uint32_t>> cell_counts(static_cast<std::size_t>(threads));
-  std::vector<std::uint32_t> share_slots(grids_.size() * static_cast<std::size_t>(threads));  // each share's first slot
 #pragma omp parallel num_threads(threads)
   {
 #ifdef _OPENMP
@@ -220,64 +253,9 @@ void NeighborList::sort_into_cells(const ParticleState& state, int threads) {
     const int t = 0;
     const int team = 1;
 #endif
-    std::vector<std::uint32_t>& mine = cell_counts[static_cast<std::size_t>(t)];
-    mine.assign(cells, 0);
-    const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(team);
-    const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team);
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::uint8_t k = state.species[i];
-      ++mine[first_cell[k] + static_cast<std::size_t>(grids_[k].cell_of(state.position[i]))];
-    }
+    body(t, team, [] {
 #pragma omp barrier
-    // The counts become slots in two passes over each thread's share of every grid's cells: the
-    // share's members, then (once each share's first slot is known) each cell's.
-    const auto share = [&](std::size_t k) {
-      const std::size_t g_cells = grids_[k].start.size() - 1;
-      return std::pair{g_cells * static_cast<std::size_t>(t) / static_cast<std::size_t>(team),
-                       g_cells * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(team)};
-    };
-    for (std::size_t k = 0; k < grids_.size(); ++k) {
-      const auto [c_begin, c_end] = share(k);
-      std::uint32_t members = 0;
-      for (int u = 0; u < team; ++u) {
-        const std::uint32_t* count = cell_counts[static_cast<std::size_t>(u)].data() + first_cell[k];
-        for (std::size_t c = c_begin; c < c_end; ++c) members += count[c];
-      }
-      share_slots[k * static_cast<std::size_t>(team) + static_cast<std::size_t>(t)] = members;
-    }
-#pragma omp barrier
-#pragma omp single
-    for (std::size_t k = 0; k < grids_.size(); ++k) {
-      std::uint32_t slot = 0;
-      for (int u = 0; u < team; ++u) {
-        std::uint32_t& first = share_slots[k * static_cast<std::size_t>(team) + static_cast<std::size_t>(u)];
-        const std::uint32_t members = first;
-        first = slot;
-        slot += members;
-      }
-      grids_[k].start.back() = slot;
-    }
-    for (std::size_t k = 0; k < grids_.size(); ++k) {
-      const auto [c_begin, c_end] = share(k);
-      std::uint32_t slot = share_slots[k * static_cast<std::size_t>(team) + static_cast<std::size_t>(t)];
-      std::uint32_t* start = grids_[k].start.data();
-      for (std::size_t c = c_begin; c < c_end; ++c) {
-        start[c] = slot;
-        for (int u = 0; u < team; ++u) {
-          std::uint32_t& count = cell_counts[static_cast<std::size_t>(u)][first_cell[k] + c];
-          const std::uint32_t members = count;
-          count = slot;
-          slot += members;
-        }
-      }
-    }
-#pragma omp barrier
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::uint8_t k = state.species[i];
-      Grid& g = grids_[k];
-      const std::uint32_t slot = mine[first_cell[k] + static_cast<std::size_t>(g.cell_of(state.position[i]))]++;
-      g.packed[slot] = packed_entry(state.position[i], i);
-    }
+    });
   }
 }
 
