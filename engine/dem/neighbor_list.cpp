@@ -791,34 +791,46 @@ void share_force_rows(std::size_t n, std::size_t interior_end, const std::vector
   out.halo.resize(t_count);
   for_each_member(team, [&](int t) {
     const auto tu = static_cast<std::size_t>(t);
+    // Without branches: whether an entry names one of t's particles, and which of its two, follows
+    // no pattern (branches on them were mispredicted about as often as not, and these passes
+    // cost a two-thread build more than its serial parts). Each pass writes every entry and
+    // keeps those counted.
+    const std::uint16_t* thread_of = out.thread_of_block.data();
+    const auto mine = [thread_of, t](std::uint32_t p) -> std::uint32_t { return thread_of[p / kForceRows] == t; };
     // The other threads' particles t reads: marked, then numbered in ascending order (slot + 1).
     std::vector<std::uint32_t> slot(n, 0);
     std::size_t touching = 0;
     for (std::size_t k = interior_end; k < entries; ++k) {
       const std::uint32_t i = owners[k], j = indices[k];
-      const bool mine_i = out.mine(i, t), mine_j = out.mine(j, t);
-      if (!mine_i && !mine_j) continue;
-      ++touching;
-      if (!mine_i) slot[i] = 1;
-      if (!mine_j) slot[j] = 1;
+      const std::uint32_t mine_i = mine(i), mine_j = mine(j), touch = mine_i | mine_j;
+      touching += touch;
+      slot[i] |= touch & (mine_i ^ 1u);
+      slot[j] |= touch & (mine_j ^ 1u);
     }
     // These lists are kept between builds: sized exactly (tight_resize.hpp), not doubled.
     auto& r = out.remote[tu];
-    resize_tight(r, static_cast<std::size_t>(std::count_if(slot.begin(), slot.end(), [](std::uint32_t s) { return s != 0; })));
+    resize_tight(r, static_cast<std::size_t>(std::count(slot.begin(), slot.end(), 1u)) + 1);
     std::uint32_t s_next = 0;
-    for (std::size_t p = 0; p < n; ++p)
-      if (slot[p] != 0) {
-        r[s_next++] = static_cast<std::uint32_t>(p);
-        slot[p] = s_next;
-      }
-    auto place = [&](std::uint32_t p) { return out.mine(p, t) ? p : static_cast<std::uint32_t>(n) + slot[p] - 1; };
+    for (std::size_t p = 0; p < n; ++p) {
+      const std::uint32_t marked = slot[p];
+      r[s_next] = static_cast<std::uint32_t>(p);
+      s_next += marked;
+      slot[p] = marked * s_next;
+    }
+    r.pop_back();
+    const auto place = [&](std::uint32_t p) {
+      const std::uint32_t own = mine(p);
+      return own * p + (own ^ 1u) * (static_cast<std::uint32_t>(n) + slot[p] - 1);
+    };
     auto& bd = out.boundary[tu];
-    resize_tight(bd, touching);
+    resize_tight(bd, touching + 1);
     std::size_t m = 0;
     for (std::size_t k = interior_end; k < entries; ++k) {
       const std::uint32_t i = owners[k], j = indices[k];
-      if (out.mine(i, t) || out.mine(j, t)) bd[m++] = {i, j, place(i), place(j)};
+      bd[m] = {i, j, place(i), place(j)};
+      m += mine(i) | mine(j);
     }
+    bd.pop_back();
     out.halo[tu].assign(r.size(), Vec3{});
   });
   // Each exporter lists the copies it makes, reader by reader in slot order.
