@@ -48,8 +48,10 @@ struct ContactBuffer {
   std::size_t count = 0;
   VectorWidth width = widest_here();  // the divider loop's (contact_scales.hpp: the same bits at any)
 
-  // With kTeam, a row or partner may be kElsewhere (its term goes to a scratch sum); without
-  // kReaction (a full list) partners take nothing.
+  // With kTeam, a row or partner may be kElsewhere: its term is skipped (another thread adds
+  // it). Sent to a scratch sum instead, every such term of a flush went through that one place
+  // in turn (a load, an add and a store each, waiting on the last), a chain through memory
+  // across the boundary walk's entries. Without kReaction (a full list) partners take nothing.
   template <bool kTeam, bool kReaction>
   void flush(Vec3* force) {
     contact_scales(width, r2, reach, k_n, scale, count);
@@ -57,28 +59,29 @@ struct ContactBuffer {
     // The same products, sums and differences per component as the scalar form below, (x, y)
     // in the lanes of one register: the same bits.
     double* f = reinterpret_cast<double*>(force);
-    double elsewhere[3] = {0.0, 0.0, 0.0};  // the terms another thread adds
-    auto at = [&](std::uint32_t p) { return kTeam && p == kElsewhere ? elsewhere : f + 3 * static_cast<std::size_t>(p); };
     for (std::size_t m = 0; m < count; ++m) {
       const __m128d s = _mm_set1_pd(scale[m]);
       const __m128d t_xy = _mm_mul_pd(_mm_loadu_pd(dxy + 2 * m), s);
       const __m128d t_z = _mm_mul_sd(_mm_load_sd(dz + m), s);
-      double* fr = at(row[m]);
-      _mm_storeu_pd(fr, _mm_add_pd(_mm_loadu_pd(fr), t_xy));
-      _mm_store_sd(fr + 2, _mm_add_sd(_mm_load_sd(fr + 2), t_z));
+      if (!kTeam || row[m] != kElsewhere) {
+        double* fr = f + 3 * static_cast<std::size_t>(row[m]);
+        _mm_storeu_pd(fr, _mm_add_pd(_mm_loadu_pd(fr), t_xy));
+        _mm_store_sd(fr + 2, _mm_add_sd(_mm_load_sd(fr + 2), t_z));
+      }
       if constexpr (kReaction) {
-        double* fp = at(partner[m]);
-        _mm_storeu_pd(fp, _mm_sub_pd(_mm_loadu_pd(fp), t_xy));
-        _mm_store_sd(fp + 2, _mm_sub_sd(_mm_load_sd(fp + 2), t_z));
+        if (!kTeam || partner[m] != kElsewhere) {
+          double* fp = f + 3 * static_cast<std::size_t>(partner[m]);
+          _mm_storeu_pd(fp, _mm_sub_pd(_mm_loadu_pd(fp), t_xy));
+          _mm_store_sd(fp + 2, _mm_sub_sd(_mm_load_sd(fp + 2), t_z));
+        }
       }
     }
 #else
-    Vec3 elsewhere{};
     for (std::size_t m = 0; m < count; ++m) {
       const Vec3 t = Vec3{dxy[2 * m], dxy[2 * m + 1], dz[m]} * scale[m];
       if constexpr (kTeam) {
-        (row[m] == kElsewhere ? elsewhere : force[row[m]]) += t;
-        (partner[m] == kElsewhere ? elsewhere : force[partner[m]]) -= t;
+        if (row[m] != kElsewhere) force[row[m]] += t;
+        if (partner[m] != kElsewhere) force[partner[m]] -= t;
       } else {
         force[row[m]] += t;
         if constexpr (kReaction) force[partner[m]] -= t;
