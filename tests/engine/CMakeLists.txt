@@ -17,6 +17,7 @@ add_executable(engine_tests
   test_integrator.cpp
   test_force_kernel.cpp
   test_contact_scales.cpp
+  test_shares_step.cpp
 )
 target_link_libraries(engine_tests PRIVATE vem_dem GTest::gtest_main)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
