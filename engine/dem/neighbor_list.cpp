@@ -182,10 +182,9 @@ void NeighborList::bin(const ParticleState& state, const PeriodicBox& box) {
 // On a team each thread finds the cells of one stretch of particles, then counts and places,
 // over all particles in ascending order, only those in its own share of every grid's cells: a
 // cell takes its members in ascending order, as on one thread, and each thread writes only its
-// cells' slots. (Each thread placing its own stretch of particles, members of one cell came
-// from both threads, and their slots, a few to a cache line, were written by both cores in
-// turn: no faster than one thread.) Every thread reads every particle's cell twice, 5 bytes a
-// particle: a share of the cells, not of the particles, is what scales.
+// cells' slots. Every thread reads every particle's cell twice (5 bytes a particle). On two
+// threads the sort is no faster than on one (nor was 715d61e's, each thread placing its own
+// stretch of particles): its stores go to lines that the last build's scan read on both cores.
 void NeighborList::sort_into_cells(const ParticleState& state, int threads) {
   const std::size_t n = state.size();
   const std::size_t grid_count = grids_.size();
@@ -792,9 +791,8 @@ void share_force_rows(std::size_t n, std::size_t interior_end, const std::vector
   for_each_member(team, [&](int t) {
     const auto tu = static_cast<std::size_t>(t);
     // Without branches: whether an entry names one of t's particles, and which of its two, follows
-    // no pattern (branches on them were mispredicted about as often as not, and these passes
-    // cost a two-thread build more than its serial parts). Each pass writes every entry and
-    // keeps those counted.
+    // no pattern (with branches on them these passes cost a two-thread build more than its
+    // serial parts). Each pass writes every entry and keeps those counted.
     const std::uint16_t* thread_of = out.thread_of_block.data();
     const auto mine = [thread_of, t](std::uint32_t p) -> std::uint32_t { return thread_of[p / kForceRows] == t; };
     // The other threads' particles t reads: marked, then numbered in ascending order (slot + 1).
