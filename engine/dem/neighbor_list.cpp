@@ -536,14 +536,8 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
       }
       if (split) {
         // Each row's interior length, in boundary_offsets_[i + 1] until split_offsets.
-        std::size_t pos = 0;
-        for (std::size_t r = 0; r < runs_.count; ++r) {
-          const auto [begin, end] = share_of(runs_, r, t, team);
-          for (std::size_t i = begin; i < end; ++i) {
-            boundary_offsets_[i + 1] = interior_count(i, rows.data() + pos);
-            pos += offsets_[i + 1] - offsets_[i];
-          }
-        }
+        std::vector<std::uint32_t> marks;  // scratch, an entry of t's rows each (+ 1)
+        count_interior(t, team, rows.data(), marks);
 #pragma omp barrier
 #pragma omp single
         {
@@ -551,11 +545,7 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
           resize_tight(indices_, boundary_offsets_[n]);
           resize_tight(owners_, boundary_offsets_[n]);
         }
-        pos = 0;
-        for (std::size_t r = 0; r < runs_.count; ++r) {
-          const auto [begin, end] = share_of(runs_, r, t, team);
-          for (std::size_t i = begin; i < end; ++i) pos += place_row(i, rows.data() + pos);
-        }
+        place_share(t, team, rows.data(), marks);
       } else {
 #pragma omp single
         {
@@ -591,13 +581,92 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
   ++builds_;
 }
 
-std::uint32_t NeighborList::interior_count(std::size_t i, const std::uint32_t* row) const {
+// Both passes walk a thread's rows block by block, each block's entries in one flat loop: a
+// block's rows are in one domain, so an entry's part needs only its partner's domain, and a
+// loop per row paid a mispredicted exit per row of 2 - 7 entries (by hand, on two threads the
+// count and the placement took nearly twice as long so). `rows` holds t's rows as scan_share
+// wrote them.
+template <class Chunk>
+void NeighborList::for_each_block_of_share(int t, int team, Chunk&& chunk) const {
+  std::size_t p = 0;  // the chunk's first entry in t's buffer
+  for (std::size_t r = 0; r < runs_.count; ++r) {
+    const auto [begin, end] = share_of(runs_, r, t, team);
+    for (std::size_t i0 = begin; i0 < end;) {
+      const std::size_t i1 = std::min(end, (i0 / kForceRows + 1) * kForceRows);
+      p = chunk(i0, i1, p);
+      i0 = i1;
+    }
+  }
+}
+
+void NeighborList::count_interior(int t, int team, const std::uint32_t* rows, std::vector<std::uint32_t>& marks) {
+  // marks[m]: the interior entries before entry m of the buffer (the last, after its end); a
+  // row's count is the difference at its two ends. offsets_ holds the rows' starts.
   const std::uint8_t* domain = domain_of_block_.data();
-  const std::uint8_t d = domain[i / kForceRows];
-  const std::uint32_t length = offsets_[i + 1] - offsets_[i];
+  std::size_t used = 0;
+  for (std::size_t r = 0; r < runs_.count; ++r) {
+    const auto [begin, end] = share_of(runs_, r, t, team);
+    used += offsets_[end] - offsets_[begin];
+  }
+  marks.resize(used + 1);
+  std::uint32_t* q = marks.data();
   std::uint32_t in = 0;
-  for (std::uint32_t m = 0; m < length; ++m) in += domain[row[m] / kForceRows] == d;
-  return in;
+  for_each_block_of_share(t, team, [&](std::size_t i0, std::size_t i1, std::size_t p) {
+    const std::uint8_t d = domain[i0 / kForceRows];
+    const std::size_t end = p + (offsets_[i1] - offsets_[i0]);
+    for (std::size_t m = p; m < end; ++m) {
+      q[m] = in;
+      in += domain[rows[m] / kForceRows] == d;
+    }
+    return end;
+  });
+  q[used] = in;
+  std::uint32_t* interior = boundary_offsets_.data();
+  for_each_block_of_share(t, team, [&](std::size_t i0, std::size_t i1, std::size_t p) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      const std::size_t next = p + (offsets_[i + 1] - offsets_[i]);
+      interior[i + 1] = q[next] - q[p];
+      p = next;
+    }
+    return p;
+  });
+}
+
+void NeighborList::place_share(int t, int team, const std::uint32_t* rows, std::vector<std::uint32_t>& marks) {
+  // A block's rows' interior parts are contiguous, and so are their boundary parts: two cursors.
+  // Each entry's row from marks: a one at each row's first entry (an empty row's on the next
+  // row's, or on the entry after the block, which the next block clears), summed along the block.
+  const std::uint8_t* domain = domain_of_block_.data();
+  std::uint32_t* out = indices_.data();
+  std::uint32_t* own = owners_.data();
+  std::uint32_t* q = marks.data();
+  const std::uint32_t* interior = offsets_.data();
+  const std::uint32_t* boundary = boundary_offsets_.data();
+  const auto length = [&](std::size_t i) { return (interior[i + 1] - interior[i]) + (boundary[i + 1] - boundary[i]); };
+  for_each_block_of_share(t, team, [&](std::size_t i0, std::size_t i1, std::size_t p) {
+    const std::uint8_t d = domain[i0 / kForceRows];
+    std::size_t end = p;
+    for (std::size_t i = i0; i < i1; ++i) end += length(i);
+    std::fill(q + p, q + end + 1, 0u);
+    for (std::size_t i = i0, at = p; i < i1; ++i) {
+      ++q[at];
+      at += length(i);
+    }
+    std::uint32_t a = interior[i0], b = boundary[i0];
+    auto row_id = static_cast<std::uint32_t>(i0) - 1u;
+    // No branch: which part an entry goes to is as unpredictable as the pairs are.
+    for (std::size_t m = p; m < end; ++m) {
+      row_id += q[m];
+      const std::uint32_t j = rows[m];
+      const std::uint32_t in = domain[j / kForceRows] == d;
+      const std::uint32_t at = in ? a : b;
+      out[at] = j;
+      own[at] = row_id;
+      a += in;
+      b += 1 - in;
+    }
+    return end;
+  });
 }
 
 void NeighborList::split_offsets(std::size_t n) {
@@ -618,27 +687,6 @@ void NeighborList::split_offsets(std::size_t n) {
   }
   boundary[0] = 0;
   for (std::size_t i = 0; i <= n; ++i) boundary[i] += interior;
-}
-
-std::size_t NeighborList::place_row(std::size_t i, const std::uint32_t* row) {
-  const std::uint8_t* domain = domain_of_block_.data();
-  const std::uint8_t d = domain[i / kForceRows];
-  std::uint32_t* out = indices_.data();
-  std::uint32_t* own = owners_.data();
-  std::uint32_t a = offsets_[i], b = boundary_offsets_[i];
-  const std::size_t length = (offsets_[i + 1] - a) + (boundary_offsets_[i + 1] - b);
-  const auto row_id = static_cast<std::uint32_t>(i);
-  // No branch: which part an entry goes to is as unpredictable as the pairs are.
-  for (std::size_t m = 0; m < length; ++m) {
-    const std::uint32_t j = row[m];
-    const std::uint32_t in = domain[j / kForceRows] == d;
-    const std::uint32_t at = in ? a : b;
-    out[at] = j;
-    own[at] = row_id;
-    a += in;
-    b += 1 - in;
-  }
-  return length;
 }
 
 void NeighborList::place_rows_in_place(std::size_t n) {

@@ -228,14 +228,19 @@ class NeighborList {
                          std::vector<std::uint32_t>& out, bool absolute);
 
   // The build's split of each row into its two parts (half lists of several domains), from the
-  // rows' starts in offsets_. On several threads: row i's interior entries among `row` (its
-  // entries); offsets_ and boundary_offsets_ from the rows' starts and their interior lengths
-  // (in boundary_offsets_[i + 1]) to the parts' starts; row i's entries from `row` into their
-  // parts of indices_ and owners_ (returns its length). On one thread, the rows written in place
-  // in indices_ split where they are. fill_owners: owners_ over rows [begin, end).
-  std::uint32_t interior_count(std::size_t i, const std::uint32_t* row) const;
+  // rows' starts in offsets_. On several threads: the interior entries of each row of thread t's
+  // share (its rows in `rows`, as scan_share wrote them) into boundary_offsets_[i + 1], with
+  // `marks` as scratch; offsets_ and boundary_offsets_ from the rows' starts and their interior
+  // lengths to the parts' starts; t's rows from `rows` into their parts of indices_ and owners_
+  // (marks, as count_interior left it, again as scratch). On one thread, the rows written in
+  // place in indices_ split where they are. fill_owners: owners_ over rows [begin, end).
+  // for_each_block_of_share: chunk(i0, i1, p) for t's rows by blocks of kForceRows (rows
+  // [i0, i1), their first entry at p in t's buffer), returning the chunk's end.
+  template <class Chunk>
+  void for_each_block_of_share(int t, int team, Chunk&& chunk) const;
+  void count_interior(int t, int team, const std::uint32_t* rows, std::vector<std::uint32_t>& marks);
   void split_offsets(std::size_t n);
-  std::size_t place_row(std::size_t i, const std::uint32_t* row);
+  void place_share(int t, int team, const std::uint32_t* rows, std::vector<std::uint32_t>& marks);
   void place_rows_in_place(std::size_t n);
   void fill_owners(std::size_t begin, std::size_t end);
 
