@@ -248,9 +248,9 @@ inline void half_share(StepContext& ctx, const ForceShares& shares, int t, HaloR
   const ForceShares::Boundary* boundary = shares.boundary[tu].data();
   const auto n = static_cast<std::uint32_t>(ctx.state.size());
   const auto at = [&a, halo, n](std::uint32_t place) { return place < n ? flat(a.position, place) : flat(halo, place - n); };
-  walk<true, true>(a, box, 0, static_cast<std::uint32_t>(shares.boundary[tu].size()), buf, [boundary, n, &at](std::uint32_t m) {
+  walk<true, true>(a, box, 0, static_cast<std::uint32_t>(shares.boundary[tu].size()), buf, [&a, boundary, n, &at](std::uint32_t m) {
     const ForceShares::Boundary& e = boundary[m];
-    return EntryView{e.i, e.j, at(e.place_i), at(e.place_j), e.place_i < n ? e.i : kElsewhere, e.place_j < n ? e.j : kElsewhere};
+    return EntryView{e.i, e.j, flat(a.position, e.i), at(e.place_j), e.i, e.place_j < n ? e.j : kElsewhere};
   });
   buf.flush<true, true>(a.force);
 }

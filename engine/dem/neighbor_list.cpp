@@ -873,7 +873,10 @@ void share_force_rows(std::size_t n, std::size_t interior_end, const std::vector
     std::size_t m = 0;
     for (std::size_t k = interior_end; k < entries; ++k) {
       const std::uint32_t i = owners[k], j = indices[k];
-      bd[m] = {i, j, place(i), place(j)};
+      // t's particle first (ForceShares::Boundary), selected without a branch.
+      const std::uint32_t swap = mine(i) ^ 1u, keep = swap ^ 1u;
+      const std::uint32_t own = keep * i + swap * j, other = keep * j + swap * i;
+      bd[m] = {own, other, place(other), swap};
       m += mine(i) | mine(j);
     }
     bd.pop_back();

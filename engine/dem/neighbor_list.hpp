@@ -55,7 +55,8 @@ int cell_index_1d(double x, double cell, double inv_cell, int n);
 // with d * team / kForceDomains == t): each thread adds every force on its own particles, those
 // of its rows' interior entries, which name only its particles, and those of the boundary
 // entries that name one of them (boundary[t], in entry order). A boundary entry across two
-// threads is evaluated by both from the same operands, so each particle's sum is that of one
+// threads is evaluated by both from the same operands (by the partner's thread with the two
+// swapped, which negates the term exactly: Boundary), so each particle's sum is that of one
 // thread, term for term. remote[t] names the other threads' particles it reads; their owners
 // copy those positions into t's halo, contiguous, at the start of each force pass, and t reads
 // them there (the halo holds the very values: the same operands, the same bits).
@@ -87,10 +88,14 @@ struct ForceShares {
     std::uint32_t slot;      // its place in the reader's halo
     std::uint32_t reader;    // the thread whose halo it is
   };
-  // A boundary entry that names one of t's particles: its row i and partner j, and where each
-  // position is read (the particle itself when t's, n + its halo slot when not).
+  // A boundary entry that names one of t's particles, that particle first: i is t's (the
+  // entry's row, or its partner when `swapped`), j the other, and place_j where j's position is
+  // read (j itself when t's, n + its halo slot when not). The force kernel evaluates a swapped
+  // entry from x_j - x_i: the minimum image of -d is exactly -d (box.hpp), so the term is
+  // exactly the row's negated, and i's sum takes the same bits. With t's particle first the
+  // walk reads one position through a place, not two, and adds one term that may be elsewhere.
   struct Boundary {
-    std::uint32_t i, j, place_i, place_j;
+    std::uint32_t i, j, place_j, swapped;
   };
   std::vector<std::vector<Boundary>> boundary;  // per thread, in entry order
   std::vector<std::vector<Export>> exports;     // per exporting thread, by reader then slot

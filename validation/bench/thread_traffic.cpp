@@ -126,10 +126,10 @@ ThreadTraffic thread_traffic(const vem::dem::System& sys, int threads) {
         }
       // The boundary entries that name one of its particles (all of them on one thread).
       if (team > 1) {
-        for (const auto& e : shares.boundary[tu]) {
-          read_at(e.place_i);
+        for (const auto& e : shares.boundary[tu]) {  // e.i is t's
+          read_at(e.i);
           read_at(e.place_j);
-          if (e.place_i < n32) add_to(e.place_i);
+          add_to(e.i);
           if (e.place_j < n32) add_to(e.place_j);
         }
       } else {
