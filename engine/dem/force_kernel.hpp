@@ -43,15 +43,16 @@ struct ContactBuffer {
   // register from the walk to the sums (one load and one store of the force's x and y a term).
   double dxy[2 * kCapacity], dz[kCapacity];
   double r2[kCapacity], reach[kCapacity], k_n[kCapacity], scale[kCapacity];
-  std::uint32_t row[kCapacity];      // particle that gets +d s, or kElsewhere
+  std::uint32_t row[kCapacity];      // particle that gets +d s
   std::uint32_t partner[kCapacity];  // particle that gets -d s, or kElsewhere
   std::size_t count = 0;
   VectorWidth width = widest_here();  // the divider loop's (contact_scales.hpp: the same bits at any)
 
-  // With kTeam, a row or partner may be kElsewhere: its term is skipped (another thread adds
-  // it). Sent to a scratch sum instead, every such term of a flush went through that one place
-  // in turn (a load, an add and a store each, waiting on the last), a chain through memory
-  // across the boundary walk's entries. Without kReaction (a full list) partners take nothing.
+  // With kTeam, a partner may be kElsewhere: its term is skipped (another thread adds it); a
+  // row is the walking thread's (ForceShares::Boundary puts its particle first). Sent to a
+  // scratch sum instead, every such term of a flush went through that one place in turn (a
+  // load, an add and a store each, waiting on the last), a chain through memory across the
+  // boundary walk's entries. Without kReaction (a full list) partners take nothing.
   template <bool kTeam, bool kReaction>
   void flush(Vec3* force) {
     contact_scales(width, r2, reach, k_n, scale, count);
@@ -63,11 +64,9 @@ struct ContactBuffer {
       const __m128d s = _mm_set1_pd(scale[m]);
       const __m128d t_xy = _mm_mul_pd(_mm_loadu_pd(dxy + 2 * m), s);
       const __m128d t_z = _mm_mul_sd(_mm_load_sd(dz + m), s);
-      if (!kTeam || row[m] != kElsewhere) {
-        double* fr = f + 3 * static_cast<std::size_t>(row[m]);
-        _mm_storeu_pd(fr, _mm_add_pd(_mm_loadu_pd(fr), t_xy));
-        _mm_store_sd(fr + 2, _mm_add_sd(_mm_load_sd(fr + 2), t_z));
-      }
+      double* fr = f + 3 * static_cast<std::size_t>(row[m]);
+      _mm_storeu_pd(fr, _mm_add_pd(_mm_loadu_pd(fr), t_xy));
+      _mm_store_sd(fr + 2, _mm_add_sd(_mm_load_sd(fr + 2), t_z));
       if constexpr (kReaction) {
         if (!kTeam || partner[m] != kElsewhere) {
           double* fp = f + 3 * static_cast<std::size_t>(partner[m]);
@@ -79,12 +78,11 @@ struct ContactBuffer {
 #else
     for (std::size_t m = 0; m < count; ++m) {
       const Vec3 t = Vec3{dxy[2 * m], dxy[2 * m + 1], dz[m]} * scale[m];
+      force[row[m]] += t;
       if constexpr (kTeam) {
-        if (row[m] != kElsewhere) force[row[m]] += t;
         if (partner[m] != kElsewhere) force[partner[m]] -= t;
-      } else {
-        force[row[m]] += t;
-        if constexpr (kReaction) force[partner[m]] -= t;
+      } else if constexpr (kReaction) {
+        force[partner[m]] -= t;
       }
     }
 #endif
@@ -117,7 +115,8 @@ struct PairArrays {
 };
 
 // What the walk takes of entry m: its two particles (their radii and species), where their
-// positions are read, and the particles whose forces take +d s and -d s (or kElsewhere).
+// positions are read, and the particles whose forces take +d s and -d s (the latter kElsewhere
+// where another thread adds it, or none).
 struct EntryView {
   std::uint32_t i, j;
   const double* x_i;
