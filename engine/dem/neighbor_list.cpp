@@ -522,7 +522,7 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
       thread_rows_.resize(static_cast<std::size_t>(team));
       auto& rows = thread_rows_[static_cast<std::size_t>(t)];
       rows.resize(rows.capacity());
-      scan_share(t, team, state, box, rows, false);
+      const std::size_t used = scan_share(t, team, state, box, rows, false);
       // The blocks' places, each thread a stretch (a serial pass of the build before).
       if (split)
         block_keys(state.position, box, blocks * static_cast<std::size_t>(t) / static_cast<std::size_t>(team),
@@ -537,7 +537,7 @@ void NeighborList::build(const ParticleState& state, const PeriodicBox& box) {
       if (split) {
         // Each row's interior length, in boundary_offsets_[i + 1] until split_offsets.
         std::vector<std::uint32_t> marks;  // scratch, an entry of t's rows each (+ 1)
-        count_interior(t, team, rows.data(), marks);
+        count_interior(t, team, rows.data(), used, marks);
 #pragma omp barrier
 #pragma omp single
         {
@@ -599,15 +599,11 @@ void NeighborList::for_each_block_of_share(int t, int team, Chunk&& chunk) const
   }
 }
 
-void NeighborList::count_interior(int t, int team, const std::uint32_t* rows, std::vector<std::uint32_t>& marks) {
+void NeighborList::count_interior(int t, int team, const std::uint32_t* rows, std::size_t used,
+                                  std::vector<std::uint32_t>& marks) {
   // marks[m]: the interior entries before entry m of the buffer (the last, after its end); a
   // row's count is the difference at its two ends. offsets_ holds the rows' starts.
   const std::uint8_t* domain = domain_of_block_.data();
-  std::size_t used = 0;
-  for (std::size_t r = 0; r < runs_.count; ++r) {
-    const auto [begin, end] = share_of(runs_, r, t, team);
-    used += offsets_[end] - offsets_[begin];
-  }
   marks.resize(used + 1);
   std::uint32_t* q = marks.data();
   std::uint32_t in = 0;
@@ -876,7 +872,7 @@ void share_force_rows(std::size_t n, std::size_t interior_end, const std::vector
       // t's particle first (ForceShares::Boundary), selected without a branch.
       const std::uint32_t swap = mine(i) ^ 1u, keep = swap ^ 1u;
       const std::uint32_t own = keep * i + swap * j, other = keep * j + swap * i;
-      bd[m] = {own, other, place(other), swap};
+      bd[m] = {own, other, place(other)};
       m += mine(i) | mine(j);
     }
     bd.pop_back();

@@ -89,13 +89,14 @@ struct ForceShares {
     std::uint32_t reader;    // the thread whose halo it is
   };
   // A boundary entry that names one of t's particles, that particle first: i is t's (the
-  // entry's row, or its partner when `swapped`), j the other, and place_j where j's position is
-  // read (j itself when t's, n + its halo slot when not). The force kernel evaluates a swapped
-  // entry from x_j - x_i: the minimum image of -d is exactly -d (box.hpp), so the term is
-  // exactly the row's negated, and i's sum takes the same bits. With t's particle first the
-  // walk reads one position through a place, not two, and adds one term that may be elsewhere.
+  // entry's row, or its partner where the row is another thread's: swapped), j the other, and
+  // place_j where j's position is read (j itself when t's, n + its halo slot when not). The
+  // force kernel evaluates a swapped entry from x_j - x_i: the minimum image of -d is exactly -d
+  // (box.hpp), so the term is exactly the row's negated, and i's sum takes the same bits. With
+  // t's particle first the walk reads one position through a place, not two, and adds one term
+  // that may be elsewhere; and an entry takes 12 bytes, not 16.
   struct Boundary {
-    std::uint32_t i, j, place_j, swapped;
+    std::uint32_t i, j, place_j;
   };
   std::vector<std::vector<Boundary>> boundary;  // per thread, in entry order
   std::vector<std::vector<Export>> exports;     // per exporting thread, by reader then slot
@@ -234,8 +235,8 @@ class NeighborList {
 
   // The build's split of each row into its two parts (half lists of several domains), from the
   // rows' starts in offsets_. On several threads: the interior entries of each row of thread t's
-  // share (its rows in `rows`, as scan_share wrote them) into boundary_offsets_[i + 1], with
-  // `marks` as scratch; offsets_ and boundary_offsets_ from the rows' starts and their interior
+  // share (its rows in `rows`, `used` entries, as scan_share wrote them) into
+  // boundary_offsets_[i + 1], with `marks` as scratch; offsets_ and boundary_offsets_ from the rows' starts and their interior
   // lengths to the parts' starts; t's rows from `rows` into their parts of indices_ and owners_
   // (marks, as count_interior left it, again as scratch). On one thread, the rows written in
   // place in indices_ split where they are. fill_owners: owners_ over rows [begin, end).
@@ -243,7 +244,7 @@ class NeighborList {
   // [i0, i1), their first entry at p in t's buffer), returning the chunk's end.
   template <class Chunk>
   void for_each_block_of_share(int t, int team, Chunk&& chunk) const;
-  void count_interior(int t, int team, const std::uint32_t* rows, std::vector<std::uint32_t>& marks);
+  void count_interior(int t, int team, const std::uint32_t* rows, std::size_t used, std::vector<std::uint32_t>& marks);
   void split_offsets(std::size_t n);
   void place_share(int t, int team, const std::uint32_t* rows, std::vector<std::uint32_t>& marks);
   void place_rows_in_place(std::size_t n);

@@ -125,13 +125,12 @@ void expect_shares_well_formed(const NeighborList& list) {
     auto right_place = [&](std::uint32_t p, std::uint32_t place) {
       return sh.mine(p, t) ? place == p : place >= n && place - n < remote.size() && remote[place - n] == p;
     };
-    // t's particle first: the entry's row, or its partner with `swapped` set.
+    // t's particle first: the entry's row, or its partner where the row is another thread's.
     for (std::size_t m = 0; m < expected.size(); ++m) {
       const ForceShares::Boundary& e = sh.boundary[tu][m];
-      const bool swapped = e.swapped != 0;
-      const std::uint32_t row = swapped ? e.j : e.i, partner = swapped ? e.i : e.j;
-      wrong += row != expected[m].first || partner != expected[m].second || !sh.mine(e.i, t) ||
-               e.swapped != static_cast<std::uint32_t>(!sh.mine(expected[m].first, t)) || !right_place(e.j, e.place_j);
+      const auto [row, partner] = expected[m];
+      const bool swapped = !sh.mine(row, t);
+      wrong += e.i != (swapped ? partner : row) || e.j != (swapped ? row : partner) || !right_place(e.j, e.place_j);
     }
     EXPECT_EQ(wrong, 0u) << "thread " << t << ": boundary entries out of order, not the thread's particle first, "
                             "or read from the wrong place";
